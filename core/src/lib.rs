@@ -1,0 +1,59 @@
+//! # rmrl-gts-core
+//!
+//! The curriculum engine of *Robust Meta-Reinforcement Learning with
+//! Curriculum-Based Task Sampling* (RMRL-GTS, Matsumoto, Matsuba, Kujirai):
+//! each meta-training epoch it answers "which tasks now?" and takes back "this
+//! is how the agent scored on them".
+//!
+//! `#![no_std]` and allocation-free: the whole state is one fixed-size
+//! [`Engine`] value whose capacities are the constants below.
+//!
+//! ```
+//! use rmrl_gts_core::{Config, Engine};
+//! let mut engine = Engine::new(Config::paper_velocity()).unwrap();
+//! for epoch in 0..3 {
+//!     let tasks: heapless::Vec<[f64; 2], 256> = engine.next_tasks(epoch).unwrap().iter().copied().collect();
+//!     // Train on the tasks; the score of a task is its mean post-adaptation return.
+//!     let scores: heapless::Vec<f64, 256> = tasks.iter().map(|t| -t[0]).collect();
+//!     engine.record(epoch, &tasks, &scores).unwrap();
+//! }
+//! ```
+//!
+//! Decisions the paper leaves open are fixed by the project's SPEC.md and
+//! documented where they are implemented: bins and difficulty in [`Space`],
+//! the draws in [`Engine`], Approach I in [`Schedule`], Approach II in the
+//! score table and [`spline`].
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_debug_implementations)]
+
+mod config;
+mod engine;
+mod error;
+mod rng;
+mod schedule;
+mod scores;
+mod snapshot;
+mod space;
+pub mod spline;
+
+pub use config::{Config, SpaceKind, Strategy, WeightMode};
+pub use engine::Engine;
+pub use error::Error;
+pub use rng::Pcg32;
+pub use schedule::{Region, Regions, Schedule};
+pub use snapshot::{MAX_SNAPSHOT_LEN, SNAPSHOT_VERSION};
+pub use space::Space;
+
+/// A task: one coordinate in 1D spaces (the second is 0), two in 2D.
+pub type Point = [f64; 2];
+
+/// Bins per axis the engine can hold.
+pub const MAX_BINS_PER_AXIS: usize = 64;
+/// Bins in all (a full 2D grid).
+pub const MAX_BINS: usize = MAX_BINS_PER_AXIS * MAX_BINS_PER_AXIS;
+/// Tasks per epoch the engine can hold.
+pub const MAX_TASKS: usize = 256;
+/// The library's version.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,214 @@
+//! Approach II: epoch-weighted bin scores, their spline fill, f̄ and p (SPEC §5).
+
+use crate::space::Space;
+use crate::spline::fill_line;
+use crate::{MAX_BINS, MAX_BINS_PER_AXIS, WeightMode};
+
+/// Per-bin accumulators (the state) and what is derived from them (f, f̄, p).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ScoreTable {
+    /// Σ c_i·R over the bin's records.
+    pub(crate) weighted_sums: [f64; MAX_BINS],
+    /// Σ c_i over the bin's records.
+    pub(crate) weight_totals: [f64; MAX_BINS],
+    /// n: the bin's record count.
+    pub(crate) counts: [u32; MAX_BINS],
+    pub(crate) f: [f64; MAX_BINS],
+    pub(crate) f_bar: [f64; MAX_BINS],
+    pub(crate) p: [f64; MAX_BINS],
+}
+
+impl ScoreTable {
+    pub(crate) fn new(space: &Space, mode: WeightMode) -> Self {
+        let mut table = ScoreTable {
+            weighted_sums: [0.0; MAX_BINS],
+            weight_totals: [0.0; MAX_BINS],
+            counts: [0; MAX_BINS],
+            f: [0.0; MAX_BINS],
+            f_bar: [0.0; MAX_BINS],
+            p: [0.0; MAX_BINS],
+        };
+        table.rebuild(space, mode);
+        table
+    }
+
+    /// Adds one record of `score` made at `epoch` to bin `b`.
+    pub(crate) fn add(&mut self, mode: WeightMode, b: usize, epoch: u32, score: f64) {
+        let c = epoch_weight(mode, epoch);
+        self.weighted_sums[b] += c * score;
+        self.weight_totals[b] += c;
+        self.counts[b] += 1;
+    }
+
+    /// Recomputes f, f̄ and p from the accumulators.
+    pub(crate) fn rebuild(&mut self, space: &Space, mode: WeightMode) {
+        let n = space.bin_count();
+        let mut known = [false; MAX_BINS];
+        for b in 0..n {
+            known[b] = self.counts[b] > 0;
+            self.f[b] = match (known[b], mode) {
+                (false, _) => 0.0,
+                (true, WeightMode::Paper) => self.weighted_sums[b] / self.counts[b] as f64,
+                (true, WeightMode::WeightedMean) => self.weighted_sums[b] / self.weight_totals[b],
+            };
+        }
+        fill(space, &mut self.f[..n], &known[..n]);
+        self.normalise(n);
+    }
+
+    fn normalise(&mut self, n: usize) {
+        let f = &self.f[..n];
+        let lo = f.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let range = hi - lo;
+        for b in 0..n {
+            self.f_bar[b] = if range > 0.0 { (self.f[b] - lo) / range } else { 0.0 };
+        }
+        // Σ(1 − f̄) ≥ 1: the bin holding the minimum contributes 1.
+        let mass: f64 = self.f_bar[..n].iter().map(|v| 1.0 - v).sum();
+        for b in 0..n {
+            self.p[b] = (1.0 - self.f_bar[b]) / mass;
+        }
+    }
+}
+
+/// c_i of Eq. (method2-2) in the chosen mode.
+fn epoch_weight(mode: WeightMode, epoch: u32) -> f64 {
+    match mode {
+        WeightMode::Paper => epoch as f64,
+        WeightMode::WeightedMean => epoch as f64 + 1.0,
+    }
+}
+
+/// Spline fill of the unknown bins: along the line in 1D; in 2D along each
+/// row that holds a known bin, then along each column for what is still empty.
+fn fill(space: &Space, f: &mut [f64], known: &[bool]) {
+    let (nx, ny) = space.shape();
+    let mut axis = [0.0; MAX_BINS_PER_AXIS];
+    for (k, x) in axis[..nx].iter_mut().enumerate() {
+        *x = space.axis_centre(k);
+    }
+    let axis = &axis[..nx];
+    if ny == 1 {
+        fill_line(axis, f, known);
+        return;
+    }
+    let mut row_filled = [false; MAX_BINS_PER_AXIS];
+    for iy in 0..ny {
+        let row = iy * nx..(iy + 1) * nx;
+        row_filled[iy] = known[row.clone()].iter().any(|&k| k);
+        if row_filled[iy] {
+            fill_line(axis, &mut f[row.clone()], &known[row]);
+        }
+    }
+    let mut column = [0.0; MAX_BINS_PER_AXIS];
+    for ix in 0..nx {
+        for iy in 0..ny {
+            column[iy] = f[iy * nx + ix];
+        }
+        fill_line(axis, &mut column[..ny], &row_filled[..ny]);
+        for iy in 0..ny {
+            f[iy * nx + ix] = column[iy];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+
+    fn velocity_space() -> Space {
+        Space::new(&Config::paper_velocity())
+    }
+
+    #[test]
+    fn paper_mode_divides_the_epoch_weighted_sum_by_the_record_count() {
+        // Bin 3 gets R = −10 at epoch 0 and R = −4 at epoch 2: f = (0·(−10) + 2·(−4)) / 2 = −4.
+        let s = velocity_space();
+        let mut t = ScoreTable::new(&s, WeightMode::Paper);
+        t.add(WeightMode::Paper, 3, 0, -10.0);
+        t.add(WeightMode::Paper, 3, 2, -4.0);
+        t.rebuild(&s, WeightMode::Paper);
+        assert_eq!(t.f[3], -4.0);
+    }
+
+    #[test]
+    fn weighted_mean_mode_divides_by_the_weight_total() {
+        // c = 1 and 3: f = (1·(−10) + 3·(−4)) / 4 = −5.5.
+        let s = velocity_space();
+        let mode = WeightMode::WeightedMean;
+        let mut t = ScoreTable::new(&s, mode);
+        t.add(mode, 3, 0, -10.0);
+        t.add(mode, 3, 2, -4.0);
+        t.rebuild(&s, mode);
+        assert_eq!(t.f[3], -5.5);
+    }
+
+    #[test]
+    fn probabilities_worked_by_hand() {
+        // Four bins with f = 0, 1, 2, 4 (all known): f̄ = 0, .25, .5, 1;
+        // 1 − f̄ = 1, .75, .5, 0 with sum 2.25.
+        let s = Space::new(&Config { tau_max: 0.4, ..Config::paper_velocity() });
+        let mode = WeightMode::WeightedMean;
+        let mut t = ScoreTable::new(&s, mode);
+        for (b, r) in [0.0, 1.0, 2.0, 4.0].into_iter().enumerate() {
+            t.add(mode, b, 0, r);
+        }
+        t.rebuild(&s, mode);
+        assert_eq!(&t.f_bar[..4], &[0.0, 0.25, 0.5, 1.0]);
+        let expected = [1.0 / 2.25, 0.75 / 2.25, 0.5 / 2.25, 0.0];
+        for b in 0..4 {
+            assert!((t.p[b] - expected[b]).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn no_record_or_equal_scores_give_uniform_probabilities() {
+        let s = velocity_space();
+        let t = ScoreTable::new(&s, WeightMode::Paper);
+        assert!(t.p[..30].iter().all(|&p| (p - 1.0 / 30.0).abs() < 1e-15));
+        assert!(t.f_bar[..30].iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn unknown_bins_are_spline_filled_and_held_outside() {
+        // Records on a line f = −x at bins 5, 10, 20: inside, the line; outside, held.
+        let s = velocity_space();
+        let mode = WeightMode::WeightedMean;
+        let mut t = ScoreTable::new(&s, mode);
+        for b in [5, 10, 20] {
+            t.add(mode, b, 0, -s.centre(b)[0]);
+        }
+        t.rebuild(&s, mode);
+        for b in 5..=20 {
+            assert!((t.f[b] + s.centre(b)[0]).abs() < 1e-12);
+        }
+        assert_eq!(t.f[0], t.f[5]);
+        assert_eq!(t.f[29], t.f[20]);
+    }
+
+    #[test]
+    fn two_dimensional_fill_goes_rows_then_columns() {
+        // 10 × 10 grid; known bins in rows 2 and 7 only, values a plane f = x + 2y.
+        // Rows 2 and 7 fill along x exactly (a line), then every column is a line
+        // through rows 2 and 7 and is held constant outside them.
+        let s = Space::new(&Config::paper_navigation(0.5));
+        let mode = WeightMode::WeightedMean;
+        let mut t = ScoreTable::new(&s, mode);
+        let plane = |p: [f64; 2]| p[0] + 2.0 * p[1];
+        for (iy, ix) in [(2, 1), (2, 6), (7, 0), (7, 4), (7, 9)] {
+            let b = iy * 10 + ix;
+            t.add(mode, b, 0, plane(s.centre(b)));
+        }
+        t.rebuild(&s, mode);
+        for iy in 0..10 {
+            for ix in 1..7 {
+                let b = iy * 10 + ix;
+                let c = s.centre(b);
+                let held = [c[0], c[1].clamp(s.axis_centre(2), s.axis_centre(7))];
+                assert!((t.f[b] - plane(held)).abs() < 1e-12, "bin ({ix}, {iy})");
+            }
+        }
+    }
+}

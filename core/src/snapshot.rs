@@ -1,0 +1,217 @@
+//! Saving the engine to bytes and restoring it (SPEC §6).
+//!
+//! Little-endian, versioned, closed by an FNV-1a checksum. Only true state is
+//! stored; f, f̄ and p are rebuilt from the accumulators on restore.
+
+use crate::engine::Engine;
+use crate::rng::Pcg32;
+use crate::schedule::Schedule;
+use crate::scores::ScoreTable;
+use crate::space::Space;
+use crate::{Config, Error, MAX_BINS, MAX_TASKS, SpaceKind, Strategy, WeightMode};
+
+const MAGIC: [u8; 8] = *b"RMRLGTS\0";
+/// The snapshot format version this build writes and reads.
+pub const SNAPSHOT_VERSION: u32 = 1;
+
+const HEADER_LEN: usize = 8 + 4 + 4 + 4 * 8 + 3 * 4 + 8 + 2 * 8 + 4 + 1 + 1 + 8 + 4 + 4;
+const TASK_LEN: usize = 16;
+const BIN_LEN: usize = 8 + 8 + 4;
+const CHECKSUM_LEN: usize = 8;
+
+/// The largest snapshot any engine writes.
+pub const MAX_SNAPSHOT_LEN: usize = HEADER_LEN + MAX_TASKS * TASK_LEN + 4 + MAX_BINS * BIN_LEN + CHECKSUM_LEN;
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+struct Writer<'a> {
+    buf: &'a mut [u8],
+    at: usize,
+}
+
+impl Writer<'_> {
+    fn put(&mut self, bytes: &[u8]) {
+        self.buf[self.at..self.at + bytes.len()].copy_from_slice(bytes);
+        self.at += bytes.len();
+    }
+    fn u8(&mut self, v: u8) {
+        self.put(&[v]);
+    }
+    fn u32(&mut self, v: u32) {
+        self.put(&v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.put(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.u64(v.to_bits());
+    }
+}
+
+struct Reader<'a> {
+    buf: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take<const N: usize>(&mut self) -> Result<[u8; N], Error> {
+        let bytes = self.buf.get(self.at..self.at + N).ok_or(Error::BadSnapshot)?;
+        self.at += N;
+        let mut out = [0u8; N];
+        out.copy_from_slice(bytes);
+        Ok(out)
+    }
+    fn u8(&mut self) -> Result<u8, Error> {
+        Ok(self.take::<1>()?[0])
+    }
+    fn u32(&mut self) -> Result<u32, Error> {
+        Ok(u32::from_le_bytes(self.take()?))
+    }
+    fn u64(&mut self) -> Result<u64, Error> {
+        Ok(u64::from_le_bytes(self.take()?))
+    }
+    fn f64(&mut self) -> Result<f64, Error> {
+        Ok(f64::from_bits(self.u64()?))
+    }
+    fn flag(&mut self) -> Result<bool, Error> {
+        match self.u8()? {
+            0 => Ok(false),
+            1 => Ok(true),
+            _ => Err(Error::BadSnapshot),
+        }
+    }
+}
+
+impl Engine {
+    /// The length of this engine's snapshot now.
+    pub fn snapshot_len(&self) -> usize {
+        HEADER_LEN + self.tasks.len() * TASK_LEN + 4 + self.space.bin_count() * BIN_LEN + CHECKSUM_LEN
+    }
+
+    /// Writes the snapshot into `out`; returns its length.
+    pub fn save(&self, out: &mut [u8]) -> Result<usize, Error> {
+        let len = self.snapshot_len();
+        let buf = out.get_mut(..len).ok_or(Error::BufferTooSmall)?;
+        let mut w = Writer { buf, at: 0 };
+        let c = &self.config;
+        w.put(&MAGIC);
+        w.u32(SNAPSHOT_VERSION);
+        for code in [c.kind.code(), c.strategy.code(), c.weight_mode.code(), 0] {
+            w.u8(code as u8);
+        }
+        for v in [c.tau_min, c.tau_max, c.bin_width, c.delta] {
+            w.f64(v);
+        }
+        for v in [c.tasks_per_epoch, c.n_epoch, c.n_interval] {
+            w.u32(v);
+        }
+        w.u64(c.seed);
+        let (state, increment) = self.rng.words();
+        w.u64(state);
+        w.u64(increment);
+        w.u32(self.epoch);
+        w.u8(self.awaiting_record as u8);
+        w.u8(self.schedule.is_some() as u8);
+        w.f64(self.schedule.map_or(0.0, |s| s.tau_mean));
+        w.u32(self.schedule.map_or(0, |s| s.expansions));
+        w.u32(self.tasks.len() as u32);
+        for t in &self.tasks {
+            w.f64(t[0]);
+            w.f64(t[1]);
+        }
+        let bins = self.space.bin_count();
+        w.u32(bins as u32);
+        let t = &self.table;
+        for b in 0..bins {
+            w.f64(t.weighted_sums[b]);
+            w.f64(t.weight_totals[b]);
+            w.u32(t.counts[b]);
+        }
+        let sum = fnv1a(&w.buf[..w.at]);
+        w.u64(sum);
+        Ok(len)
+    }
+
+    /// Rebuilds an engine from a snapshot written by [`Engine::save`].
+    /// Everything is checked before anything is built.
+    pub fn restore(bytes: &[u8]) -> Result<Engine, Error> {
+        let mut r = Reader { buf: bytes, at: 0 };
+        if r.take::<8>()? != MAGIC {
+            return Err(Error::BadSnapshot);
+        }
+        if r.u32()? != SNAPSHOT_VERSION {
+            return Err(Error::SnapshotVersion);
+        }
+        let body = bytes.len().checked_sub(CHECKSUM_LEN).ok_or(Error::BadSnapshot)?;
+        let mut tail = [0u8; 8];
+        tail.copy_from_slice(&bytes[body..]);
+        if fnv1a(&bytes[..body]) != u64::from_le_bytes(tail) {
+            return Err(Error::BadSnapshot);
+        }
+        let bad = |_| Error::BadSnapshot;
+        let kind = SpaceKind::from_code(i32::from(r.u8()?)).map_err(bad)?;
+        let strategy = Strategy::from_code(i32::from(r.u8()?)).map_err(bad)?;
+        let weight_mode = WeightMode::from_code(i32::from(r.u8()?)).map_err(bad)?;
+        r.u8()?;
+        let config = Config {
+            kind,
+            strategy,
+            weight_mode,
+            tau_min: r.f64()?,
+            tau_max: r.f64()?,
+            bin_width: r.f64()?,
+            delta: r.f64()?,
+            tasks_per_epoch: r.u32()?,
+            n_epoch: r.u32()?,
+            n_interval: r.u32()?,
+            seed: r.u64()?,
+        };
+        config.validate().map_err(bad)?;
+        let space = Space::new(&config);
+        let (state, increment) = (r.u64()?, r.u64()?);
+        let rng = Pcg32::from_words(state, increment).ok_or(Error::BadSnapshot)?;
+        let epoch = r.u32()?;
+        let awaiting_record = r.flag()?;
+        let has_schedule = r.flag()?;
+        let (tau_mean, expansions) = (r.f64()?, r.u32()?);
+        let (d_min, d_max) = space.difficulty_range();
+        let schedule_expected = strategy.restricts_regions() && epoch >= 1;
+        if has_schedule != schedule_expected
+            || (has_schedule && !(d_min <= tau_mean && tau_mean <= d_max && expansions <= config.n_interval))
+        {
+            return Err(Error::BadSnapshot);
+        }
+        let schedule = has_schedule.then_some(Schedule { tau_mean, expansions });
+        let task_count = r.u32()? as usize;
+        if task_count > config.tasks_per_epoch as usize {
+            return Err(Error::BadSnapshot);
+        }
+        let mut tasks = heapless::Vec::new();
+        for _ in 0..task_count {
+            let t = [r.f64()?, r.f64()?];
+            if !space.contains(t) || tasks.push(t).is_err() {
+                return Err(Error::BadSnapshot);
+            }
+        }
+        if r.u32()? as usize != space.bin_count() {
+            return Err(Error::BadSnapshot);
+        }
+        let mut table = ScoreTable::new(&space, weight_mode);
+        for b in 0..space.bin_count() {
+            let (sum, total, count) = (r.f64()?, r.f64()?, r.u32()?);
+            if !(sum.is_finite() && total.is_finite() && total >= 0.0) {
+                return Err(Error::BadSnapshot);
+            }
+            table.weighted_sums[b] = sum;
+            table.weight_totals[b] = total;
+            table.counts[b] = count;
+        }
+        if r.at != body {
+            return Err(Error::BadSnapshot);
+        }
+        table.rebuild(&space, weight_mode);
+        Ok(Engine { config, space, rng, epoch, awaiting_record, schedule, table, tasks })
+    }
+}

@@ -1,0 +1,210 @@
+//! The engine's contract (SPEC §6): call order, bad input, snapshots.
+
+mod common;
+use common::*;
+use proptest::prelude::*;
+use rmrl_gts_core::{Config, Engine, Error, MAX_BINS_PER_AXIS, MAX_TASKS, Point, Region, SpaceKind, Strategy, WeightMode};
+
+#[test]
+fn invalid_configs_each_have_their_own_error() {
+    let ok = Config::paper_velocity();
+    let cases: [(Config, Error); 13] = [
+        (Config { tau_min: 2.0, tau_max: 1.0, ..ok }, Error::InvalidBox),
+        (Config { tau_min: 1.0, tau_max: 1.0, ..ok }, Error::InvalidBox),
+        (Config { tau_min: -1.0, ..ok }, Error::InvalidBox),
+        (Config { tau_max: f64::NAN, ..ok }, Error::InvalidBox),
+        (Config { kind: SpaceKind::Symmetric2D, tau_min: -1.0, tau_max: 2.0, ..ok }, Error::InvalidBox),
+        (Config { bin_width: 0.0, ..ok }, Error::InvalidBinWidth),
+        (Config { bin_width: f64::INFINITY, ..ok }, Error::InvalidBinWidth),
+        (Config { bin_width: 3.0 / (MAX_BINS_PER_AXIS as f64 + 1.0), ..ok }, Error::TooManyBins),
+        (Config { delta: 1.5, ..ok }, Error::InvalidDelta),
+        (Config { tasks_per_epoch: 0, ..ok }, Error::InvalidTaskCount),
+        (Config { tasks_per_epoch: MAX_TASKS as u32 + 1, ..ok }, Error::TaskCountOverCapacity),
+        (Config { n_epoch: 0, ..ok }, Error::InvalidEpochCount),
+        (Config { n_interval: 0, ..ok }, Error::InvalidIntervalCount),
+    ];
+    for (config, expected) in cases {
+        assert_eq!(Engine::new(config).err(), Some(expected), "{config:?}");
+    }
+    assert!(Engine::new(Config { bin_width: 3.0 / MAX_BINS_PER_AXIS as f64, ..ok }).is_ok());
+    assert_eq!(Config { delta: f64::NAN, ..ok }.validate(), Err(Error::InvalidDelta));
+    assert_eq!(SpaceKind::from_code(7), Err(Error::InvalidSpaceKind));
+    assert_eq!(Strategy::from_code(-1), Err(Error::InvalidStrategy));
+    assert_eq!(WeightMode::from_code(2), Err(Error::InvalidWeightMode));
+    assert_eq!(Region::from_code(4), Err(Error::InvalidRegion));
+}
+
+/// Asserts that `call` fails with `expected` and leaves the engine's bytes unchanged.
+fn refused(engine: &mut Engine, expected: Error, call: impl FnOnce(&mut Engine) -> Result<(), Error>) {
+    let before = snapshot(engine);
+    assert_eq!(call(engine), Err(expected));
+    assert_eq!(snapshot(engine), before, "{expected:?} changed the state");
+}
+
+#[test]
+fn bad_calls_are_refused_and_change_nothing() {
+    let mut e = engine(Config::paper_navigation(1.0));
+    refused(&mut e, Error::OutOfOrder, |e| e.record(0, &[[0.0, 0.0]], &[1.0]));
+    refused(&mut e, Error::WrongEpoch, |e| e.next_tasks(1).map(drop));
+    let tasks = e.next_tasks(0).unwrap().to_vec();
+    let scores = vec![-1.0; tasks.len()];
+    refused(&mut e, Error::OutOfOrder, |e| e.next_tasks(0).map(drop));
+    refused(&mut e, Error::WrongEpoch, |e| e.record(1, &tasks, &scores));
+    refused(&mut e, Error::LengthMismatch, |e| e.record(0, &tasks, &scores[1..]));
+    refused(&mut e, Error::EmptyRecord, |e| e.record(0, &[], &[]));
+    let many = vec![[0.0, 0.0]; MAX_TASKS + 1];
+    refused(&mut e, Error::LengthOverCapacity, |e| e.record(0, &many, &vec![0.0; MAX_TASKS + 1]));
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut s = scores.clone();
+        s[7] = bad;
+        refused(&mut e, Error::NonFiniteScore, |e| e.record(0, &tasks, &s));
+    }
+    for bad in [[1.01, 0.0], [0.0, -1.5], [f64::NAN, 0.0], [0.0, f64::INFINITY]] {
+        let mut t = tasks.clone();
+        t[3] = bad;
+        refused(&mut e, Error::TaskOutsideBox, |e| e.record(0, &t, &scores));
+    }
+    let mut small = [0u8; 16];
+    assert_eq!(e.save(&mut small), Err(Error::BufferTooSmall));
+    let mut p = [0.0; 3];
+    assert_eq!(e.probabilities(None, &mut p), Err(Error::BufferTooSmall));
+    e.record(0, &tasks, &scores).unwrap();
+    assert_eq!(e.epoch(), 1);
+}
+
+#[test]
+fn the_box_edges_are_inside() {
+    let mut e = engine(Config::paper_velocity());
+    e.next_tasks(0).unwrap();
+    e.record(0, &[[0.0, 0.0], [3.0, 0.0]], &[-1.0, -2.0]).unwrap();
+}
+
+#[test]
+fn corrupted_snapshots_are_refused() {
+    let mut e = engine(Config::paper_velocity());
+    run(&mut e, 5, synthetic_score);
+    let good = snapshot(&e);
+    assert_eq!(Engine::restore(&good).unwrap(), e);
+    assert_eq!(Engine::restore(&good[..good.len() - 1]).err(), Some(Error::BadSnapshot));
+    assert_eq!(Engine::restore(&[]).err(), Some(Error::BadSnapshot));
+    let mut longer = good.clone();
+    longer.push(0);
+    assert_eq!(Engine::restore(&longer).err(), Some(Error::BadSnapshot));
+    for at in [0, 20, 100, good.len() / 2, good.len() - 1] {
+        let mut bad = good.clone();
+        bad[at] ^= 0x40;
+        assert!(Engine::restore(&bad).is_err(), "flip at byte {at} accepted");
+    }
+    let mut future = good.clone();
+    future[8] = 2;
+    assert_eq!(Engine::restore(&future).err(), Some(Error::SnapshotVersion));
+}
+
+#[test]
+fn every_error_has_a_distinct_message() {
+    let mut seen = std::collections::HashSet::new();
+    for e in Error::ALL {
+        assert!(!e.message().is_empty());
+        assert!(seen.insert(e.message()), "{e:?} repeats a message");
+    }
+}
+
+fn any_config() -> impl Strategy2<Value = Config> {
+    (
+        0..3i32,
+        0..4i32,
+        0..2i32,
+        0.05f64..3.0,
+        0.02f64..0.5,
+        0.0f64..=1.0,
+        1u32..=64,
+        1u32..=60,
+        1u32..=12,
+        any::<u64>(),
+    )
+        .prop_map(|(kind, strategy, mode, top, width, delta, n, n_epoch, n_interval, seed)| {
+            let kind = SpaceKind::from_code(kind).unwrap();
+            let tau_min = if kind == SpaceKind::OneSided1D { 0.0 } else { -top };
+            Config {
+                kind,
+                strategy: Strategy::from_code(strategy).unwrap(),
+                weight_mode: WeightMode::from_code(mode).unwrap(),
+                tau_min,
+                tau_max: top,
+                bin_width: width.max((top - tau_min) / MAX_BINS_PER_AXIS as f64),
+                delta,
+                tasks_per_epoch: n,
+                n_epoch,
+                n_interval,
+                seed,
+            }
+        })
+}
+
+use proptest::strategy::Strategy as Strategy2;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn any_run_keeps_tasks_in_the_box_and_probabilities_normalised(
+        config in any_config(),
+        scores in prop::collection::vec(-1e4f64..1e4, 64 * 8),
+        epochs in 1u32..8,
+    ) {
+        let mut e = engine(config);
+        let mut p = vec![0.0; e.space().bin_count()];
+        for epoch in 0..epochs {
+            let tasks: Vec<Point> = e.next_tasks(epoch).unwrap().to_vec();
+            prop_assert_eq!(tasks.len(), config.tasks_per_epoch as usize);
+            prop_assert!(tasks.iter().all(|&t| e.space().contains(t)));
+            let s = &scores[epoch as usize * 64..][..tasks.len()];
+            e.record(epoch, &tasks, s).unwrap();
+            for region in [None, Some(Region::Easy), Some(Region::Middle), Some(Region::Difficult)] {
+                e.probabilities(region, &mut p).unwrap();
+                prop_assert!(p.iter().all(|x| x.is_finite() && *x >= 0.0));
+                let sum: f64 = p.iter().sum();
+                let occupied = (0..p.len()).any(|b| region.is_none_or(|r| e.region_of_bin(b) == r));
+                prop_assert!(!occupied || (sum - 1.0).abs() < 1e-9, "region {:?} sums to {}", region, sum);
+            }
+            prop_assert!(e.f().iter().chain(e.f_bar()).all(|x| x.is_finite()));
+            prop_assert!(e.f_bar().iter().all(|x| (0.0..=1.0).contains(x)));
+        }
+    }
+
+    #[test]
+    fn save_then_restore_continues_identically(
+        config in any_config(),
+        split in 0u32..6,
+        mid_epoch in any::<bool>(),
+    ) {
+        let mut a = engine(config);
+        run(&mut a, split, synthetic_score);
+        if mid_epoch {
+            a.next_tasks(split).unwrap();
+        }
+        let mut b = Engine::restore(&snapshot(&a)).unwrap();
+        prop_assert_eq!(&a, &b);
+        if mid_epoch {
+            let tasks = a.tasks().to_vec();
+            let scores: Vec<f64> = tasks.iter().map(|&t| synthetic_score(&a, t)).collect();
+            a.record(split, &tasks, &scores).unwrap();
+            b.record(split, &tasks, &scores).unwrap();
+        }
+        let resume = if mid_epoch { split + 1 } else { split };
+        for epoch in resume..resume + 4 {
+            let ta = a.next_tasks(epoch).unwrap().to_vec();
+            let tb = b.next_tasks(epoch).unwrap().to_vec();
+            prop_assert_eq!(&ta, &tb);
+            let scores: Vec<f64> = ta.iter().map(|&t| synthetic_score(&a, t)).collect();
+            a.record(epoch, &ta, &scores).unwrap();
+            b.record(epoch, &tb, &scores).unwrap();
+        }
+        prop_assert_eq!(snapshot(&a), snapshot(&b));
+    }
+
+    #[test]
+    fn random_bytes_never_restore_into_an_engine(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        prop_assert!(Engine::restore(&bytes).is_err());
+    }
+}
