@@ -1,10 +1,10 @@
 //! The engine: one value holding the whole curriculum state (SPEC §3, §6).
 
-use crate::rng::Pcg32;
+use crate::rng::{Pcg32, UNIT};
 use crate::schedule::{Region, Regions, Schedule};
 use crate::scores::ScoreTable;
 use crate::space::Space;
-use crate::{Config, Error, MAX_BINS, MAX_TASKS, Point, Strategy};
+use crate::{Config, Error, MAX_BINS_PER_AXIS, MAX_TASKS, Point, Strategy};
 use heapless::Vec;
 
 /// How a draw weighs the bins of its pool.
@@ -27,6 +27,11 @@ struct Pool {
 
 impl Pool {
     const WHOLE_BOX: Pool = Pool { region: None, positive_side: None, weighting: Weighting::Area };
+
+    /// Whether a bin of `region`, on the positive side of 0 or not, is in the pool.
+    fn contains(&self, region: Region, positive: bool) -> bool {
+        self.region.is_none_or(|r| r == region) && self.positive_side.is_none_or(|s| s == positive)
+    }
 
     const fn of(region: Region, weighting: Weighting) -> Pool {
         Pool { region: Some(region), positive_side: None, weighting }
@@ -187,10 +192,10 @@ impl Engine {
         let out = out.get_mut(..n).ok_or(Error::BufferTooSmall)?;
         let classes = self.classes();
         let pool = Pool { region, positive_side: None, weighting: Weighting::Priority };
-        let (weighting, total) = self.weighting_and_mass(pool, &classes);
-        for (b, o) in out.iter_mut().enumerate() {
-            let w = self.weight(pool, weighting, &classes, b);
-            *o = if total > 0.0 { w / total } else { 0.0 };
+        let (weighting, total) = self.weightings_and_masses(&[pool], &classes)[0];
+        for (b, ix, iy) in classes.bins() {
+            let w = self.weight(pool, weighting, &classes, b, ix, iy);
+            out[b] = if total > 0.0 { w / total } else { 0.0 };
         }
         Ok(n)
     }
@@ -209,27 +214,25 @@ impl Engine {
         let classes = self.classes();
         let mut pools = [Pool::WHOLE_BOX; MAX_TASKS];
         self.assign_pools(&classes, &mut pools[..n]);
-        let mut picks = [(0.0f64, 0u16); MAX_TASKS];
-        for (slot, pick) in picks[..n].iter_mut().enumerate() {
-            *pick = (self.rng.next_unit(), slot as u16);
+        // One sort of keys (pool index, unit draw, slot) groups each pool's draws in
+        // increasing order, so a single sweep per pool places all of them.
+        let mut distinct: Vec<Pool, 8> = Vec::new();
+        let mut keys = [0u64; MAX_TASKS];
+        for (slot, key) in keys[..n].iter_mut().enumerate() {
+            let pool = pools[slot];
+            let index = distinct.iter().position(|&p| p == pool).unwrap_or_else(|| {
+                // At most four distinct pools exist (RmrlGts: easy ×2, middle sides ×2).
+                let _ = distinct.push(pool);
+                distinct.len() - 1
+            });
+            *key = (index as u64) << 61 | self.rng.next_bits53() << 8 | slot as u64;
         }
+        keys[..n].sort_unstable();
+        let weightings = self.weightings_and_masses(&distinct, &classes);
         let mut bins = [0u16; MAX_TASKS];
-        let mut done = [false; MAX_TASKS];
-        for first in 0..n {
-            if done[first] {
-                continue;
-            }
-            let pool = pools[first];
-            let mut members = [(0.0f64, 0u16); MAX_TASKS];
-            let mut count = 0;
-            for slot in first..n {
-                if pools[slot] == pool {
-                    members[count] = picks[slot];
-                    done[slot] = true;
-                    count += 1;
-                }
-            }
-            self.choose_bins(pool, &classes, &mut members[..count], &mut bins);
+        for run in keys[..n].chunk_by(|a, b| a >> 61 == b >> 61) {
+            let index = (run[0] >> 61) as usize;
+            self.choose_bins(distinct[index], weightings[index], &classes, run, &mut bins);
         }
         for &bin in &bins[..n] {
             let (ux, uy) = (self.rng.next_unit(), if self.space.dim() == 2 { self.rng.next_unit() } else { 0.0 });
@@ -292,65 +295,85 @@ impl Engine {
         }
     }
 
-    /// Assigns a bin to each member draw: members are (unit draw, slot), and
-    /// a single sorted sweep over the cumulative weights places them all.
-    fn choose_bins(&self, pool: Pool, classes: &Classes, members: &mut [(f64, u16)], bins: &mut [u16; MAX_TASKS]) {
-        members.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let (weighting, total) = self.weighting_and_mass(pool, classes);
+    /// Places a pool's draws, given as sorted keys (see `draw`), by one sweep
+    /// over the cumulative weights.
+    fn choose_bins(
+        &self,
+        pool: Pool,
+        (weighting, total): (Weighting, f64),
+        classes: &Classes,
+        keys: &[u64],
+        bins: &mut [u16; MAX_TASKS],
+    ) {
+        let unit = |key: u64| ((key >> 8) & ((1 << 53) - 1)) as f64 * UNIT;
+        let slot = |key: u64| (key & 0xff) as usize;
         let mut cumulative = 0.0;
         let mut next = 0;
         let mut last = 0;
-        for b in 0..self.space.bin_count() {
-            let w = self.weight(pool, weighting, classes, b);
+        for (b, ix, iy) in classes.bins() {
+            let w = self.weight(pool, weighting, classes, b, ix, iy);
             if w <= 0.0 {
                 continue;
             }
             cumulative += w;
             last = b as u16;
-            while next < members.len() && members[next].0 * total < cumulative {
-                bins[members[next].1 as usize] = last;
+            while next < keys.len() && unit(keys[next]) * total < cumulative {
+                bins[slot(keys[next])] = last;
                 next += 1;
+            }
+            if next == keys.len() {
+                return;
             }
         }
         // Rounding can leave a draw at the very top of the range: it belongs to the last bin.
-        for &(_, slot) in &members[next..] {
-            bins[slot as usize] = last;
+        for &key in &keys[next..] {
+            bins[slot(key)] = last;
         }
     }
 
-    /// The weighting a pool's draws really use, and the pool's total weight
-    /// under it: priority falls back to area when the pool holds no p-mass (SPEC §5).
-    fn weighting_and_mass(&self, pool: Pool, classes: &Classes) -> (Weighting, f64) {
-        if pool.weighting == Weighting::Priority {
-            let mass = self.pool_mass(pool, Weighting::Priority, classes);
-            if mass > 0.0 {
-                return (Weighting::Priority, mass);
+    /// For each pool, the weighting its draws really use and its total weight
+    /// under it, from one sweep over the bins: priority falls back to area
+    /// when the pool holds no p-mass (SPEC §5).
+    fn weightings_and_masses(&self, pools: &[Pool], classes: &Classes) -> Vec<(Weighting, f64), 8> {
+        // Area and p-mass per (region, side) bucket, then each pool sums its buckets.
+        let (mut area, mut priority) = ([[0.0; 2]; 3], [[0.0; 2]; 3]);
+        for (b, ix, iy) in classes.bins() {
+            let (r, s) = (classes.region(ix, iy) as usize, (classes.centres[ix] >= 0.0) as usize);
+            area[r][s] += classes.area(ix, iy);
+            priority[r][s] += self.table.p[b];
+        }
+        let bucket_sum = |pool: &Pool, mass: &[[f64; 2]; 3]| -> f64 {
+            let mut total = 0.0;
+            for region in [Region::Easy, Region::Middle, Region::Difficult] {
+                for positive in [false, true] {
+                    if pool.contains(region, positive) {
+                        total += mass[region as usize][positive as usize];
+                    }
+                }
             }
-        }
-        (Weighting::Area, self.pool_mass(pool, Weighting::Area, classes))
+            total
+        };
+        pools
+            .iter()
+            .map(|pool| match pool.weighting {
+                Weighting::Priority if bucket_sum(pool, &priority) > 0.0 => {
+                    (Weighting::Priority, bucket_sum(pool, &priority))
+                }
+                _ => (Weighting::Area, bucket_sum(pool, &area)),
+            })
+            .collect()
     }
 
-    fn pool_mass(&self, pool: Pool, weighting: Weighting, classes: &Classes) -> f64 {
-        (0..self.space.bin_count()).map(|b| self.weight(pool, weighting, classes, b)).sum()
-    }
-
-    fn weight(&self, pool: Pool, weighting: Weighting, classes: &Classes, b: usize) -> f64 {
-        let inside = pool.region.is_none_or(|r| classes.region[b] == r)
-            && pool.positive_side.is_none_or(|s| self.space.is_positive_side(b) == s);
-        match (inside, weighting) {
+    /// Bin `b` = (ix, iy)'s weight in `pool`.
+    fn weight(&self, pool: Pool, weighting: Weighting, classes: &Classes, b: usize, ix: usize, iy: usize) -> f64 {
+        match (pool.contains(classes.region(ix, iy), classes.centres[ix] >= 0.0), weighting) {
             (false, _) => 0.0,
-            (true, Weighting::Area) => self.space.area(b),
+            (true, Weighting::Area) => classes.area(ix, iy),
             (true, Weighting::Priority) => self.table.p[b],
         }
     }
-
     fn classes(&self) -> Classes {
-        let regions = self.active_regions();
-        let mut classes = Classes { region: [Region::Easy; MAX_BINS], space: self.space };
-        for b in 0..self.space.bin_count() {
-            classes.region[b] = classify(regions, self.space.bin_difficulty(b));
-        }
-        classes
+        Classes::new(&self.space, self.active_regions())
     }
 }
 
@@ -358,18 +381,71 @@ fn classify(regions: Option<Regions>, difficulty: f64) -> Region {
     regions.map_or(Region::Easy, |r| r.classify(difficulty))
 }
 
-/// Each bin's region, computed once per call that needs it.
+/// The regions in force and the per-axis geometry, gathered once per call that
+/// needs them so that sweeps over the bins do no division and no allocation-size copy.
 struct Classes {
-    region: [Region; MAX_BINS],
-    space: Space,
+    /// The regions; without Approach I, m1 = m2 = ∞ so every bin is T_easy.
+    regions: Regions,
+    /// Per axis bin: its centre's difficulty along that axis alone, so that a
+    /// bin's difficulty is max(x entry, y entry): max(|x|, |y|) in 2D, and in
+    /// 1D the x entry (the single y entry is −∞).
+    difficulty_x: [f64; MAX_BINS_PER_AXIS],
+    difficulty_y: [f64; MAX_BINS_PER_AXIS],
+    /// Per axis bin: extent, so that a bin's area is x entry × y entry (1D: y entry 1).
+    extent_x: [f64; MAX_BINS_PER_AXIS],
+    extent_y: [f64; MAX_BINS_PER_AXIS],
+    centres: [f64; MAX_BINS_PER_AXIS],
+    nx: usize,
+    ny: usize,
 }
 
 impl Classes {
+    fn new(space: &Space, regions: Option<Regions>) -> Self {
+        let (nx, ny) = space.shape();
+        let everything_easy = Regions { m1: f64::INFINITY, m2: f64::INFINITY, expansions: 0, d_max: f64::INFINITY };
+        let mut c = Classes {
+            regions: regions.unwrap_or(everything_easy),
+            difficulty_x: [0.0; MAX_BINS_PER_AXIS],
+            difficulty_y: [f64::NEG_INFINITY; MAX_BINS_PER_AXIS],
+            extent_x: [0.0; MAX_BINS_PER_AXIS],
+            extent_y: [1.0; MAX_BINS_PER_AXIS],
+            centres: [0.0; MAX_BINS_PER_AXIS],
+            nx,
+            ny,
+        };
+        for k in 0..nx {
+            c.centres[k] = space.axis_centre(k);
+            c.extent_x[k] = space.axis_extent(k);
+            c.difficulty_x[k] = space.difficulty([c.centres[k], 0.0]);
+        }
+        if ny > 1 {
+            c.difficulty_y = c.difficulty_x;
+            c.extent_y = c.extent_x;
+        }
+        c
+    }
+
+    /// The region of bin (ix, iy).
+    fn region(&self, ix: usize, iy: usize) -> Region {
+        self.regions.classify(self.difficulty_x[ix].max(self.difficulty_y[iy]))
+    }
+
+    /// The length (1D) or area (2D) of bin (ix, iy).
+    fn area(&self, ix: usize, iy: usize) -> f64 {
+        self.extent_x[ix] * self.extent_y[iy]
+    }
+
+    /// Every bin as (b, ix, iy), row by row.
+    fn bins(&self) -> impl Iterator<Item = (usize, usize, usize)> + use<> {
+        let (nx, ny) = (self.nx, self.ny);
+        (0..ny).flat_map(move |iy| (0..nx).map(move |ix| (iy * nx + ix, ix, iy)))
+    }
+
     fn has(&self, r: Region) -> bool {
-        self.region[..self.space.bin_count()].contains(&r)
+        self.bins().any(|(_, ix, iy)| self.region(ix, iy) == r)
     }
 
     fn has_side(&self, r: Region, positive: bool) -> bool {
-        (0..self.space.bin_count()).any(|b| self.region[b] == r && self.space.is_positive_side(b) == positive)
+        self.bins().any(|(_, ix, iy)| self.region(ix, iy) == r && (self.centres[ix] >= 0.0) == positive)
     }
 }

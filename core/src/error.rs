@@ -83,33 +83,39 @@ impl Error {
     ];
 
     /// A one-line, human-readable explanation.
-    pub const fn message(self) -> &'static str {
+    pub fn message(self) -> &'static str {
+        // Every message is an ASCII literal.
+        self.c_message().to_str().unwrap_or("")
+    }
+
+    /// The same explanation as a NUL-terminated C string, for bindings.
+    pub const fn c_message(self) -> &'static core::ffi::CStr {
         match self {
-            Error::InvalidSpaceKind => "space kind must be one_sided_1d, symmetric_1d or symmetric_2d",
-            Error::InvalidStrategy => "strategy must be uniform, approach1, approach2 or rmrl_gts",
-            Error::InvalidWeightMode => "weight mode must be paper or weighted_mean",
+            Error::InvalidSpaceKind => c"space kind must be one_sided_1d, symmetric_1d or symmetric_2d",
+            Error::InvalidStrategy => c"strategy must be uniform, approach1, approach2 or rmrl_gts",
+            Error::InvalidWeightMode => c"weight mode must be paper or weighted_mean",
             Error::InvalidBox => {
-                "task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)"
+                c"task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)"
             }
-            Error::InvalidBinWidth => "bin width must be finite and > 0",
-            Error::TooManyBins => "box / bin width gives more bins per axis than MAX_BINS_PER_AXIS",
-            Error::InvalidDelta => "delta must lie in [0, 1]",
-            Error::InvalidTaskCount => "tasks per epoch must be at least 1",
-            Error::TaskCountOverCapacity => "tasks per epoch is above MAX_TASKS",
-            Error::InvalidEpochCount => "n_epoch must be at least 1",
-            Error::InvalidIntervalCount => "n_interval must be at least 1",
-            Error::WrongEpoch => "epoch is not the one the engine expects next",
-            Error::OutOfOrder => "calls must alternate: next_tasks(e), then record(e)",
-            Error::LengthMismatch => "tasks and scores differ in length",
-            Error::EmptyRecord => "record needs at least one task",
-            Error::LengthOverCapacity => "more tasks than MAX_TASKS",
-            Error::NonFiniteScore => "a score is NaN or infinite",
-            Error::TaskOutsideBox => "a task is not finite or lies outside the task box",
-            Error::BufferTooSmall => "output buffer is too small",
-            Error::BadSnapshot => "snapshot is truncated, corrupted or not an engine snapshot",
-            Error::SnapshotVersion => "snapshot format version is not supported",
-            Error::NoRegions => "no regions: the strategy restricts none, or epoch 0 is not recorded yet",
-            Error::InvalidRegion => "region must be all, easy, middle or difficult",
+            Error::InvalidBinWidth => c"bin width must be finite and > 0",
+            Error::TooManyBins => c"box / bin width gives more bins per axis than MAX_BINS_PER_AXIS",
+            Error::InvalidDelta => c"delta must lie in [0, 1]",
+            Error::InvalidTaskCount => c"tasks per epoch must be at least 1",
+            Error::TaskCountOverCapacity => c"tasks per epoch is above MAX_TASKS",
+            Error::InvalidEpochCount => c"n_epoch must be at least 1",
+            Error::InvalidIntervalCount => c"n_interval must be at least 1",
+            Error::WrongEpoch => c"epoch is not the one the engine expects next",
+            Error::OutOfOrder => c"calls must alternate: next_tasks(e), then record(e)",
+            Error::LengthMismatch => c"tasks and scores differ in length",
+            Error::EmptyRecord => c"record needs at least one task",
+            Error::LengthOverCapacity => c"more tasks than MAX_TASKS",
+            Error::NonFiniteScore => c"a score is NaN or infinite",
+            Error::TaskOutsideBox => c"a task is not finite or lies outside the task box",
+            Error::BufferTooSmall => c"output buffer is too small",
+            Error::BadSnapshot => c"snapshot is truncated, corrupted or not an engine snapshot",
+            Error::SnapshotVersion => c"snapshot format version is not supported",
+            Error::NoRegions => c"no regions: the strategy restricts none, or epoch 0 is not recorded yet",
+            Error::InvalidRegion => c"region must be all, easy, middle or difficult",
         }
     }
 }

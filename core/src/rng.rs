@@ -8,6 +8,8 @@ use core::convert::Infallible;
 use rand_core::{SeedableRng, TryRng};
 
 const MULTIPLIER: u64 = 6_364_136_223_846_793_005;
+/// 2⁻⁵³: turns 53 random bits into a double in [0, 1).
+pub(crate) const UNIT: f64 = 1.0 / (1u64 << 53) as f64;
 
 /// PCG32 with a selectable stream.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -49,10 +51,14 @@ impl Pcg32 {
         xorshifted.rotate_right(rot)
     }
 
-    /// A uniform double in [0, 1) with 53 random bits.
+    /// 53 random bits, the top of two outputs.
+    pub fn next_bits53(&mut self) -> u64 {
+        (u64::from(self.next()) << 32 | u64::from(self.next())) >> 11
+    }
+
+    /// A uniform double in [0, 1): `next_bits53() · 2⁻⁵³`.
     pub fn next_unit(&mut self) -> f64 {
-        let bits = (u64::from(self.next()) << 32 | u64::from(self.next())) >> 11;
-        bits as f64 * (1.0 / (1u64 << 53) as f64)
+        self.next_bits53() as f64 * UNIT
     }
 }
 

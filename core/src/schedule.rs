@@ -6,9 +6,9 @@ use crate::{Config, Point};
 /// One of the three task regions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Region {
-    Easy,
-    Middle,
-    Difficult,
+    Easy = 0,
+    Middle = 1,
+    Difficult = 2,
 }
 
 impl Region {

@@ -1,7 +1,7 @@
 //! Approach II: epoch-weighted bin scores, their spline fill, f̄ and p (SPEC §5).
 
 use crate::space::Space;
-use crate::spline::fill_line;
+use crate::spline::{Knots, fill_line};
 use crate::{MAX_BINS, MAX_BINS_PER_AXIS, WeightMode};
 
 /// Per-bin accumulators (the state) and what is derived from them (f, f̄, p).
@@ -43,31 +43,31 @@ impl ScoreTable {
     /// Recomputes f, f̄ and p from the accumulators.
     pub(crate) fn rebuild(&mut self, space: &Space, mode: WeightMode) {
         let n = space.bin_count();
-        let mut known = [false; MAX_BINS];
         for b in 0..n {
-            known[b] = self.counts[b] > 0;
-            self.f[b] = match (known[b], mode) {
+            self.f[b] = match (self.counts[b] > 0, mode) {
                 (false, _) => 0.0,
                 (true, WeightMode::Paper) => self.weighted_sums[b] / self.counts[b] as f64,
                 (true, WeightMode::WeightedMean) => self.weighted_sums[b] / self.weight_totals[b],
             };
         }
-        fill(space, &mut self.f[..n], &known[..n]);
+        fill(space, &mut self.f[..n], &self.counts[..n]);
         self.normalise(n);
     }
 
     fn normalise(&mut self, n: usize) {
         let f = &self.f[..n];
-        let lo = f.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = f.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
         let range = hi - lo;
-        for b in 0..n {
-            self.f_bar[b] = if range > 0.0 { (self.f[b] - lo) / range } else { 0.0 };
+        let inv_range = if range > 0.0 { 1.0 / range } else { 0.0 };
+        for (f_bar, f) in self.f_bar[..n].iter_mut().zip(&self.f[..n]) {
+            // Clamped: (f − lo)·(1/range) may round a hair above 1 at the maximum.
+            *f_bar = ((f - lo) * inv_range).min(1.0);
         }
         // Σ(1 − f̄) ≥ 1: the bin holding the minimum contributes 1.
         let mass: f64 = self.f_bar[..n].iter().map(|v| 1.0 - v).sum();
-        for b in 0..n {
-            self.p[b] = (1.0 - self.f_bar[b]) / mass;
+        let inv_mass = 1.0 / mass;
+        for (p, f_bar) in self.p[..n].iter_mut().zip(&self.f_bar[..n]) {
+            *p = (1.0 - f_bar) * inv_mass;
         }
     }
 }
@@ -80,33 +80,37 @@ fn epoch_weight(mode: WeightMode, epoch: u32) -> f64 {
     }
 }
 
-/// Spline fill of the unknown bins: along the line in 1D; in 2D along each
-/// row that holds a known bin, then along each column for what is still empty.
-fn fill(space: &Space, f: &mut [f64], known: &[bool]) {
+/// Spline fill of the bins without records: along the line in 1D; in 2D along
+/// each row that holds a recorded bin, then along each column for what is still empty.
+fn fill(space: &Space, f: &mut [f64], counts: &[u32]) {
     let (nx, ny) = space.shape();
     let mut axis = [0.0; MAX_BINS_PER_AXIS];
     for (k, x) in axis[..nx].iter_mut().enumerate() {
         *x = space.axis_centre(k);
     }
     let axis = &axis[..nx];
-    if ny == 1 {
-        fill_line(axis, f, known);
-        return;
-    }
+    let mut known = [false; MAX_BINS_PER_AXIS];
     let mut row_filled = [false; MAX_BINS_PER_AXIS];
     for iy in 0..ny {
         let row = iy * nx..(iy + 1) * nx;
-        row_filled[iy] = known[row.clone()].iter().any(|&k| k);
-        if row_filled[iy] {
-            fill_line(axis, &mut f[row.clone()], &known[row]);
+        for (k, &c) in known.iter_mut().zip(&counts[row.clone()]) {
+            *k = c > 0;
+        }
+        row_filled[iy] = known[..nx].contains(&true);
+        if row_filled[iy] && known[..nx].contains(&false) {
+            fill_line(axis, &mut f[row], &known[..nx]);
         }
     }
+    if ny == 1 || row_filled[..ny].iter().all(|&r| r) {
+        return;
+    }
     let mut column = [0.0; MAX_BINS_PER_AXIS];
+    let knots = Knots::new(axis, &row_filled[..ny]);
     for ix in 0..nx {
         for iy in 0..ny {
             column[iy] = f[iy * nx + ix];
         }
-        fill_line(axis, &mut column[..ny], &row_filled[..ny]);
+        knots.fill(axis, &mut column[..ny]);
         for iy in 0..ny {
             f[iy * nx + ix] = column[iy];
         }

@@ -54,8 +54,8 @@ impl Space {
     pub fn difficulty(&self, p: Point) -> f64 {
         match self.kind {
             SpaceKind::OneSided1D => p[0],
-            SpaceKind::Symmetric1D => libm::fabs(p[0]),
-            SpaceKind::Symmetric2D => libm::fmax(libm::fabs(p[0]), libm::fabs(p[1])),
+            SpaceKind::Symmetric1D => p[0].abs(),
+            SpaceKind::Symmetric2D => p[0].abs().max(p[1].abs()),
         }
     }
 
@@ -73,8 +73,8 @@ impl Space {
 
     /// The axis bin holding coordinate `x` (assumed inside the box).
     fn axis_bin(&self, x: f64) -> usize {
-        let k = libm::floor((x - self.lo) / self.width);
-        if k <= 0.0 { 0 } else { (k as usize).min(self.per_axis - 1) }
+        // x ≥ lo, so truncation is floor; the float-to-int cast saturates.
+        (((x - self.lo) / self.width) as usize).min(self.per_axis - 1)
     }
 
     /// (ix, iy) of bin `b`.
@@ -91,26 +91,22 @@ impl Space {
         }
     }
 
-    /// Which side of 0 a bin lies on, for the symmetric 1D split of T_middle.
-    pub(crate) fn is_positive_side(&self, b: usize) -> bool {
-        self.centre(b)[0] >= 0.0
-    }
-
     pub fn bin_difficulty(&self, b: usize) -> f64 {
         self.difficulty(self.centre(b))
     }
 
     /// The bin's length (1D) or area (2D): the weight of a uniform draw.
-    pub(crate) fn area(&self, b: usize) -> f64 {
+    pub fn area(&self, b: usize) -> f64 {
         let (ix, iy) = self.split(b);
-        let extent = |k| {
-            let (a, b) = self.axis_interval(k);
-            b - a
-        };
         match self.kind {
-            SpaceKind::Symmetric2D => extent(ix) * extent(iy),
-            _ => extent(ix),
+            SpaceKind::Symmetric2D => self.axis_extent(ix) * self.axis_extent(iy),
+            _ => self.axis_extent(ix),
         }
+    }
+
+    pub(crate) fn axis_extent(&self, k: usize) -> f64 {
+        let (a, b) = self.axis_interval(k);
+        b - a
     }
 
     /// Finite and inside the box on every used axis.
@@ -185,6 +181,7 @@ mod tests {
         let s = Space::new(&Config { tau_max: 0.25, ..Config::paper_velocity() });
         assert_eq!(s.shape(), (3, 1));
         assert!((s.area(2) - 0.05).abs() < 1e-15);
+        assert!((s.area(0) - 0.1).abs() < 1e-15);
         assert!((s.centre(2)[0] - 0.225).abs() < 1e-15);
     }
 

@@ -9,76 +9,127 @@ use crate::MAX_BINS_PER_AXIS;
 /// Fills `values[i]` for every `i` with `!known[i]`. `xs` must be increasing;
 /// all three slices have the same length, at most `MAX_BINS_PER_AXIS`.
 pub fn fill_line(xs: &[f64], values: &mut [f64], known: &[bool]) {
-    let mut kx = [0.0; MAX_BINS_PER_AXIS];
-    let mut ky = [0.0; MAX_BINS_PER_AXIS];
-    let mut k = 0;
-    for i in 0..xs.len() {
-        if known[i] {
-            kx[k] = xs[i];
-            ky[k] = values[i];
-            k += 1;
-        }
-    }
-    if k == 0 {
-        return;
-    }
-    let (kx, ky) = (&kx[..k], &ky[..k]);
-    let mut m = [0.0; MAX_BINS_PER_AXIS];
-    second_derivatives(kx, ky, &mut m[..k]);
-    let mut seg = 0;
-    for i in 0..xs.len() {
-        if known[i] {
-            continue;
-        }
-        let x = xs[i];
-        values[i] = if x <= kx[0] {
-            ky[0]
-        } else if x >= kx[k - 1] {
-            ky[k - 1]
-        } else {
-            while kx[seg + 1] < x {
-                seg += 1;
-            }
-            evaluate(kx, ky, &m[..k], seg, x)
+    Knots::new(xs, known).fill(xs, values);
+}
+
+/// The knot positions of a line and the LU factors of their natural-spline
+/// system, which depend on x alone: lines sharing knots (the columns of a 2D
+/// fill) factor once, and filling costs no division.
+#[derive(Clone, Debug)]
+pub struct Knots {
+    len: usize,
+    /// Indices into the line of the known points, and their x.
+    index: [u8; MAX_BINS_PER_AXIS],
+    x: [f64; MAX_BINS_PER_AXIS],
+    /// h_j = x_{j+1} − x_j and its inverse, per knot interval.
+    h: [f64; MAX_BINS_PER_AXIS],
+    inv_h: [f64; MAX_BINS_PER_AXIS],
+    /// The Thomas algorithm's c′ and inverse pivots, per interior knot.
+    upper: [f64; MAX_BINS_PER_AXIS],
+    inv_pivot: [f64; MAX_BINS_PER_AXIS],
+}
+
+impl Knots {
+    pub fn new(xs: &[f64], known: &[bool]) -> Self {
+        let mut k = Knots {
+            len: 0,
+            index: [0; MAX_BINS_PER_AXIS],
+            x: [0.0; MAX_BINS_PER_AXIS],
+            h: [0.0; MAX_BINS_PER_AXIS],
+            inv_h: [0.0; MAX_BINS_PER_AXIS],
+            upper: [0.0; MAX_BINS_PER_AXIS],
+            inv_pivot: [0.0; MAX_BINS_PER_AXIS],
         };
+        for (i, (&x, _)) in xs.iter().zip(known).enumerate().filter(|(_, (_, k))| **k) {
+            k.index[k.len] = i as u8;
+            k.x[k.len] = x;
+            k.len += 1;
+        }
+        let n = k.len;
+        for j in 0..n.saturating_sub(1) {
+            k.h[j] = k.x[j + 1] - k.x[j];
+            k.inv_h[j] = 1.0 / k.h[j];
+        }
+        for j in 1..n.saturating_sub(1) {
+            k.inv_pivot[j] = 1.0 / (2.0 * (k.h[j - 1] + k.h[j]) - k.h[j - 1] * k.upper[j - 1]);
+            k.upper[j] = k.h[j] * k.inv_pivot[j];
+        }
+        k
+    }
+
+    /// Fills the line's unknown values from its known ones (SPEC §5 rules).
+    pub fn fill(&self, xs: &[f64], values: &mut [f64]) {
+        let k = self.len;
+        if k == 0 || k == xs.len() {
+            return;
+        }
+        let mut y = [0.0; MAX_BINS_PER_AXIS];
+        for (y, &i) in y.iter_mut().zip(&self.index[..k]) {
+            *y = values[i as usize];
+        }
+        let (first, last) = (self.index[0] as usize, self.index[k - 1] as usize);
+        values[..first].fill(y[0]);
+        values[last + 1..].fill(y[k - 1]);
+        let m = self.second_derivatives(&y[..k]);
+        for j in 0..k - 1 {
+            let (i0, i1) = (self.index[j] as usize, self.index[j + 1] as usize);
+            if i1 == i0 + 1 {
+                continue;
+            }
+            let segment = Segment::new(self.x[j], self.x[j + 1], self.h[j], self.inv_h[j], y[j], y[j + 1], m[j], m[j + 1]);
+            for (v, &x) in values[i0 + 1..i1].iter_mut().zip(&xs[i0 + 1..i1]) {
+                *v = segment.at(x);
+            }
+        }
+    }
+
+    /// The spline's second derivatives M at the knots, M₀ = M_{k−1} = 0, from
+    /// h_{j−1}M_{j−1} + 2(h_{j−1} + h_j)M_j + h_jM_{j+1} = 6(s_j − s_{j−1}), s the slopes.
+    fn second_derivatives(&self, y: &[f64]) -> [f64; MAX_BINS_PER_AXIS] {
+        let k = y.len();
+        let mut m = [0.0; MAX_BINS_PER_AXIS];
+        if k < 3 {
+            return m;
+        }
+        let mut slope = [0.0; MAX_BINS_PER_AXIS];
+        for j in 0..k - 1 {
+            slope[j] = (y[j + 1] - y[j]) * self.inv_h[j];
+        }
+        for j in 1..k - 1 {
+            m[j] = (6.0 * (slope[j] - slope[j - 1]) - self.h[j - 1] * m[j - 1]) * self.inv_pivot[j];
+        }
+        for j in (1..k - 1).rev() {
+            m[j] -= self.upper[j] * m[j + 1];
+        }
+        m
     }
 }
 
-/// The spline's second derivatives M at the knots, with M₀ = M_{k−1} = 0,
-/// by the Thomas algorithm on the standard tridiagonal system.
-fn second_derivatives(x: &[f64], y: &[f64], m: &mut [f64]) {
-    let k = x.len();
-    m.fill(0.0);
-    if k < 3 {
-        return;
-    }
-    // Forward sweep over the interior knots 1..k−1, storing c′ in `c` and d′ in `m`.
-    let mut c = [0.0; MAX_BINS_PER_AXIS];
-    for i in 1..k - 1 {
-        let h0 = x[i] - x[i - 1];
-        let h1 = x[i + 1] - x[i];
-        let rhs = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0);
-        let diag = 2.0 * (h0 + h1);
-        let (c_prev, d_prev) = if i == 1 { (0.0, 0.0) } else { (c[i - 1], m[i - 1]) };
-        let denom = diag - h0 * c_prev;
-        c[i] = h1 / denom;
-        m[i] = (rhs - h0 * d_prev) / denom;
-    }
-    // Back substitution; M_{k−1} = 0 closes the system.
-    for i in (1..k - 1).rev() {
-        let next = m[i + 1];
-        m[i] -= c[i] * next;
-    }
+/// The cubic on one knot interval [x0, x1] in the form
+/// S(t) = A·a³ + B·b³ + C·a + D·b with a = x1 − t, b = t − x0:
+/// A = M0/6h, B = M1/6h, C = (y0 − M0h²/6)/h, D = (y1 − M1h²/6)/h.
+struct Segment {
+    x0: f64,
+    x1: f64,
+    coefficients: [f64; 4],
 }
 
-fn evaluate(x: &[f64], y: &[f64], m: &[f64], i: usize, t: f64) -> f64 {
-    let h = x[i + 1] - x[i];
-    let a = x[i + 1] - t;
-    let b = t - x[i];
-    m[i] * a * a * a / (6.0 * h)
-        + m[i + 1] * b * b * b / (6.0 * h)
-        + (y[i] - m[i] * h * h / 6.0) * a / h
-        + (y[i + 1] - m[i + 1] * h * h / 6.0) * b / h
+impl Segment {
+    #[allow(clippy::too_many_arguments)]
+    fn new(x0: f64, x1: f64, h: f64, inv_h: f64, y0: f64, y1: f64, m0: f64, m1: f64) -> Self {
+        let sixth_h2 = h * h / 6.0;
+        Segment {
+            x0,
+            x1,
+            coefficients: [m0 * inv_h / 6.0, m1 * inv_h / 6.0, (y0 - m0 * sixth_h2) * inv_h, (y1 - m1 * sixth_h2) * inv_h],
+        }
+    }
+
+    fn at(&self, t: f64) -> f64 {
+        let (a, b) = (self.x1 - t, t - self.x0);
+        let [ca, cb, cc, cd] = self.coefficients;
+        ca * a * a * a + cb * b * b * b + cc * a + cd * b
+    }
 }
 
 #[cfg(test)]
@@ -153,10 +204,9 @@ mod tests {
         let xs: [f64; 16] = core::array::from_fn(|i| i as f64);
         let known: [bool; 16] = core::array::from_fn(|i| i % 5 == 0);
         let values: [f64; 16] = core::array::from_fn(|i| if known[i] { libm::sin(i as f64 * 0.7) } else { 0.0 });
-        let mut m = [0.0; 4];
         let kx = [0.0, 5.0, 10.0, 15.0];
         let ky: [f64; 4] = core::array::from_fn(|j| values[j * 5]);
-        second_derivatives(&kx, &ky, &mut m);
+        let m = Knots::new(&xs, &known).second_derivatives(&ky);
         assert_eq!((m[0], m[3]), (0.0, 0.0));
         // Each interior equation of the system holds.
         for i in 1..3 {

@@ -1,0 +1,637 @@
+//! C ABI of the RMRL-GTS curriculum engine: a thin shell over `rmrl-gts-core`.
+//!
+//! Every entry point returns an `int32_t` status (`RMRL_GTS_OK` = 0) and
+//! writes its answers through out-pointers. Every pointer is checked for NULL
+//! and alignment, every code that comes from C is taken as an integer and
+//! checked, every body runs behind one panic guard, and a refused call leaves
+//! the engine exactly as it was. An engine is not thread-safe: one caller at
+//! a time.
+//!
+//! Two ways to make an engine: `rmrl_gts_new` / `rmrl_gts_free` (heap), or
+//! `rmrl_gts_engine_size` / `rmrl_gts_engine_align` / `rmrl_gts_init` into
+//! caller memory (no allocation anywhere; nothing to release).
+
+use core::ffi::{CStr, c_char, c_void};
+use core::mem::{align_of, size_of};
+use core::slice;
+use rmrl_gts_core::{Config, Engine, Error, Region, SpaceKind, Strategy, WeightMode};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// The call succeeded.
+pub const RMRL_GTS_OK: i32 = 0;
+/// A required pointer was NULL.
+pub const RMRL_GTS_ERR_NULL_POINTER: i32 = 1;
+/// A pointer is not aligned for its type.
+pub const RMRL_GTS_ERR_MISALIGNED: i32 = 2;
+/// An internal error was caught at the boundary; the engine is unchanged.
+pub const RMRL_GTS_ERR_INTERNAL: i32 = 3;
+pub const RMRL_GTS_ERR_INVALID_SPACE_KIND: i32 = 10;
+pub const RMRL_GTS_ERR_INVALID_STRATEGY: i32 = 11;
+pub const RMRL_GTS_ERR_INVALID_WEIGHT_MODE: i32 = 12;
+pub const RMRL_GTS_ERR_INVALID_BOX: i32 = 13;
+pub const RMRL_GTS_ERR_INVALID_BIN_WIDTH: i32 = 14;
+pub const RMRL_GTS_ERR_TOO_MANY_BINS: i32 = 15;
+pub const RMRL_GTS_ERR_INVALID_DELTA: i32 = 16;
+pub const RMRL_GTS_ERR_INVALID_TASK_COUNT: i32 = 17;
+pub const RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY: i32 = 18;
+pub const RMRL_GTS_ERR_INVALID_EPOCH_COUNT: i32 = 19;
+pub const RMRL_GTS_ERR_INVALID_INTERVAL_COUNT: i32 = 20;
+pub const RMRL_GTS_ERR_WRONG_EPOCH: i32 = 21;
+pub const RMRL_GTS_ERR_OUT_OF_ORDER: i32 = 22;
+pub const RMRL_GTS_ERR_LENGTH_MISMATCH: i32 = 23;
+pub const RMRL_GTS_ERR_EMPTY_RECORD: i32 = 24;
+pub const RMRL_GTS_ERR_LENGTH_OVER_CAPACITY: i32 = 25;
+pub const RMRL_GTS_ERR_NON_FINITE_SCORE: i32 = 26;
+pub const RMRL_GTS_ERR_TASK_OUTSIDE_BOX: i32 = 27;
+pub const RMRL_GTS_ERR_BUFFER_TOO_SMALL: i32 = 28;
+pub const RMRL_GTS_ERR_BAD_SNAPSHOT: i32 = 29;
+pub const RMRL_GTS_ERR_SNAPSHOT_VERSION: i32 = 30;
+pub const RMRL_GTS_ERR_NO_REGIONS: i32 = 31;
+pub const RMRL_GTS_ERR_INVALID_REGION: i32 = 32;
+
+/// [τmin, τmax] with 0 ≤ τmin; difficulty τ.
+pub const RMRL_GTS_SPACE_ONE_SIDED_1D: i32 = 0;
+/// [−τmax, τmax]; difficulty |τ|.
+pub const RMRL_GTS_SPACE_SYMMETRIC_1D: i32 = 1;
+/// [−L, L]²; difficulty max(|x|, |y|).
+pub const RMRL_GTS_SPACE_SYMMETRIC_2D: i32 = 2;
+pub const RMRL_GTS_STRATEGY_UNIFORM: i32 = 0;
+pub const RMRL_GTS_STRATEGY_APPROACH1: i32 = 1;
+pub const RMRL_GTS_STRATEGY_APPROACH2: i32 = 2;
+pub const RMRL_GTS_STRATEGY_RMRL_GTS: i32 = 3;
+pub const RMRL_GTS_WEIGHT_PAPER: i32 = 0;
+pub const RMRL_GTS_WEIGHT_WEIGHTED_MEAN: i32 = 1;
+/// The whole box.
+pub const RMRL_GTS_REGION_ALL: i32 = 0;
+pub const RMRL_GTS_REGION_EASY: i32 = 1;
+pub const RMRL_GTS_REGION_MIDDLE: i32 = 2;
+pub const RMRL_GTS_REGION_DIFFICULT: i32 = 3;
+/// Capacities fixed at compile time.
+pub const RMRL_GTS_MAX_TASKS: usize = 256;
+pub const RMRL_GTS_MAX_BINS_PER_AXIS: usize = 64;
+pub const RMRL_GTS_MAX_SNAPSHOT_LEN: usize = 86_134;
+
+/// The engine's configuration. Integer fields take the `RMRL_GTS_SPACE_*`,
+/// `RMRL_GTS_STRATEGY_*` and `RMRL_GTS_WEIGHT_*` codes; any other value is an
+/// error, never undefined behaviour. Symmetric kinds need tau_min = −tau_max.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct RmrlGtsConfig {
+    pub space_kind: i32,
+    pub strategy: i32,
+    pub weight_mode: i32,
+    /// N: tasks per epoch, 1 ..= RMRL_GTS_MAX_TASKS.
+    pub tasks_per_epoch: u32,
+    /// N_epoch: the schedule's length.
+    pub n_epoch: u32,
+    /// n_interval: number of region expansions.
+    pub n_interval: u32,
+    pub tau_min: f64,
+    pub tau_max: f64,
+    /// dτ_bin.
+    pub bin_width: f64,
+    /// δ ∈ [0, 1].
+    pub delta: f64,
+    pub seed: u64,
+}
+
+/// Approach I's regions: T_easy d < m1, T_middle m1 ≤ d < m2, T_difficult the rest.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RmrlGtsRegions {
+    pub tau_mean: f64,
+    pub m1: f64,
+    pub m2: f64,
+    pub expansions: u32,
+}
+
+/// An engine. Opaque: made by `rmrl_gts_new` or `rmrl_gts_init`.
+pub struct RmrlGtsEngine {
+    engine: Engine,
+    /// Made by `rmrl_gts_new`: only then does `rmrl_gts_free` release it.
+    heap: bool,
+}
+
+enum Status {
+    NullPointer,
+    Misaligned,
+    Engine(Error),
+}
+
+impl From<Error> for Status {
+    fn from(e: Error) -> Self {
+        Status::Engine(e)
+    }
+}
+
+type Outcome = Result<(), Status>;
+
+const fn error_code(e: Error) -> i32 {
+    match e {
+        Error::InvalidSpaceKind => RMRL_GTS_ERR_INVALID_SPACE_KIND,
+        Error::InvalidStrategy => RMRL_GTS_ERR_INVALID_STRATEGY,
+        Error::InvalidWeightMode => RMRL_GTS_ERR_INVALID_WEIGHT_MODE,
+        Error::InvalidBox => RMRL_GTS_ERR_INVALID_BOX,
+        Error::InvalidBinWidth => RMRL_GTS_ERR_INVALID_BIN_WIDTH,
+        Error::TooManyBins => RMRL_GTS_ERR_TOO_MANY_BINS,
+        Error::InvalidDelta => RMRL_GTS_ERR_INVALID_DELTA,
+        Error::InvalidTaskCount => RMRL_GTS_ERR_INVALID_TASK_COUNT,
+        Error::TaskCountOverCapacity => RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY,
+        Error::InvalidEpochCount => RMRL_GTS_ERR_INVALID_EPOCH_COUNT,
+        Error::InvalidIntervalCount => RMRL_GTS_ERR_INVALID_INTERVAL_COUNT,
+        Error::WrongEpoch => RMRL_GTS_ERR_WRONG_EPOCH,
+        Error::OutOfOrder => RMRL_GTS_ERR_OUT_OF_ORDER,
+        Error::LengthMismatch => RMRL_GTS_ERR_LENGTH_MISMATCH,
+        Error::EmptyRecord => RMRL_GTS_ERR_EMPTY_RECORD,
+        Error::LengthOverCapacity => RMRL_GTS_ERR_LENGTH_OVER_CAPACITY,
+        Error::NonFiniteScore => RMRL_GTS_ERR_NON_FINITE_SCORE,
+        Error::TaskOutsideBox => RMRL_GTS_ERR_TASK_OUTSIDE_BOX,
+        Error::BufferTooSmall => RMRL_GTS_ERR_BUFFER_TOO_SMALL,
+        Error::BadSnapshot => RMRL_GTS_ERR_BAD_SNAPSHOT,
+        Error::SnapshotVersion => RMRL_GTS_ERR_SNAPSHOT_VERSION,
+        Error::NoRegions => RMRL_GTS_ERR_NO_REGIONS,
+        Error::InvalidRegion => RMRL_GTS_ERR_INVALID_REGION,
+    }
+}
+
+/// Runs `body` behind the panic guard and turns its outcome into a status code.
+fn guard(body: impl FnOnce() -> Outcome) -> i32 {
+    match catch_unwind(AssertUnwindSafe(body)) {
+        Ok(Ok(())) => RMRL_GTS_OK,
+        Ok(Err(Status::NullPointer)) => RMRL_GTS_ERR_NULL_POINTER,
+        Ok(Err(Status::Misaligned)) => RMRL_GTS_ERR_MISALIGNED,
+        Ok(Err(Status::Engine(e))) => error_code(e),
+        Err(_) => RMRL_GTS_ERR_INTERNAL,
+    }
+}
+
+/// Checks a pointer for NULL and alignment.
+fn checked<T>(p: *const T) -> Result<*const T, Status> {
+    if p.is_null() {
+        Err(Status::NullPointer)
+    } else if !(p as usize).is_multiple_of(align_of::<T>()) {
+        Err(Status::Misaligned)
+    } else {
+        Ok(p)
+    }
+}
+
+fn checked_mut<T>(p: *mut T) -> Result<*mut T, Status> {
+    checked(p as *const T).map(|p| p as *mut T)
+}
+
+/// # Safety
+/// `p` must be NULL or point to a live engine not used elsewhere during the call.
+unsafe fn engine_mut<'a>(p: *mut RmrlGtsEngine) -> Result<&'a mut Engine, Status> {
+    Ok(unsafe { &mut (*checked_mut(p)?).engine })
+}
+
+/// # Safety
+/// As `engine_mut`.
+unsafe fn engine_ref<'a>(p: *const RmrlGtsEngine) -> Result<&'a Engine, Status> {
+    Ok(unsafe { &(*checked(p)?).engine })
+}
+
+/// Writes `value` through a checked out-pointer.
+///
+/// # Safety
+/// `out` must be NULL or valid for a write of `T`.
+unsafe fn put<T>(out: *mut T, value: T) -> Outcome {
+    unsafe { checked_mut(out)?.write(value) };
+    Ok(())
+}
+
+/// # Safety
+/// `p` must be NULL or valid for reads of `len` values of `T`.
+unsafe fn input<'a, T>(p: *const T, len: usize) -> Result<&'a [T], Status> {
+    Ok(unsafe { slice::from_raw_parts(checked(p)?, len) })
+}
+
+/// # Safety
+/// `p` must be NULL or valid for writes of `len` values of `T`.
+unsafe fn output<'a, T>(p: *mut T, len: usize) -> Result<&'a mut [T], Status> {
+    Ok(unsafe { slice::from_raw_parts_mut(checked_mut(p)?, len) })
+}
+
+fn config_from_c(c: &RmrlGtsConfig) -> Result<Config, Error> {
+    let config = Config {
+        kind: SpaceKind::from_code(c.space_kind)?,
+        strategy: Strategy::from_code(c.strategy)?,
+        weight_mode: WeightMode::from_code(c.weight_mode)?,
+        tau_min: c.tau_min,
+        tau_max: c.tau_max,
+        bin_width: c.bin_width,
+        delta: c.delta,
+        tasks_per_epoch: c.tasks_per_epoch,
+        n_epoch: c.n_epoch,
+        n_interval: c.n_interval,
+        seed: c.seed,
+    };
+    config.validate()?;
+    Ok(config)
+}
+
+fn config_to_c(c: &Config) -> RmrlGtsConfig {
+    RmrlGtsConfig {
+        space_kind: c.kind.code(),
+        strategy: c.strategy.code(),
+        weight_mode: c.weight_mode.code(),
+        tasks_per_epoch: c.tasks_per_epoch,
+        n_epoch: c.n_epoch,
+        n_interval: c.n_interval,
+        tau_min: c.tau_min,
+        tau_max: c.tau_max,
+        bin_width: c.bin_width,
+        delta: c.delta,
+        seed: c.seed,
+    }
+}
+
+/// The library's version as a static NUL-terminated string, e.g. "0.1.0".
+#[unsafe(no_mangle)]
+pub extern "C" fn rmrl_gts_version() -> *const c_char {
+    const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
+    VERSION.as_ptr().cast()
+}
+
+/// A static NUL-terminated message for any status code (unknown codes included).
+#[unsafe(no_mangle)]
+pub extern "C" fn rmrl_gts_status_str(status: i32) -> *const c_char {
+    let message: &'static CStr = match status {
+        RMRL_GTS_OK => c"ok",
+        RMRL_GTS_ERR_NULL_POINTER => c"a required pointer is NULL",
+        RMRL_GTS_ERR_MISALIGNED => c"a pointer is not aligned for its type",
+        RMRL_GTS_ERR_INTERNAL => c"internal error caught at the ABI boundary; the engine is unchanged",
+        code => Error::ALL.iter().find(|&&e| error_code(e) == code).map_or(c"unknown status code", |e| e.c_message()),
+    };
+    message.as_ptr().cast()
+}
+
+/// Fills `out` with the paper's velocity setting: one-sided [0, 3], RMRL-GTS,
+/// paper weighting, N 40, N_epoch 200, n_interval 10, dτ_bin 0.1, δ 0.1, seed 0.
+///
+/// # Safety
+/// `out` must be NULL or valid for a write of `RmrlGtsConfig`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_config_default(out: *mut RmrlGtsConfig) -> i32 {
+    guard(|| unsafe { put(out, config_to_c(&Config::paper_velocity())) })
+}
+
+/// Bytes of caller memory `rmrl_gts_init` needs.
+#[unsafe(no_mangle)]
+pub extern "C" fn rmrl_gts_engine_size() -> usize {
+    size_of::<RmrlGtsEngine>()
+}
+
+/// Alignment of the memory `rmrl_gts_init` needs.
+#[unsafe(no_mangle)]
+pub extern "C" fn rmrl_gts_engine_align() -> usize {
+    align_of::<RmrlGtsEngine>()
+}
+
+/// Builds an engine inside caller memory of at least `rmrl_gts_engine_size()`
+/// bytes aligned to `rmrl_gts_engine_align()`. No allocation; the engine
+/// needs no release (do not pass it to `rmrl_gts_free`, which would ignore it).
+///
+/// # Safety
+/// `memory` must be NULL or valid for writes of `size` bytes; `config` NULL or
+/// valid; `out` NULL or valid for a write of one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_init(
+    memory: *mut c_void,
+    size: usize,
+    config: *const RmrlGtsConfig,
+    out: *mut *mut RmrlGtsEngine,
+) -> i32 {
+    guard(|| unsafe {
+        let slot = checked_mut(memory.cast::<RmrlGtsEngine>())?;
+        let config = config_from_c(&*checked(config)?)?;
+        checked_mut(out)?;
+        if size < size_of::<RmrlGtsEngine>() {
+            return Err(Error::BufferTooSmall.into());
+        }
+        slot.write(RmrlGtsEngine { engine: Engine::new(config)?, heap: false });
+        put(out, slot)
+    })
+}
+
+/// Builds an engine on the heap; release it with `rmrl_gts_free`.
+///
+/// # Safety
+/// `config` NULL or valid; `out` NULL or valid for a write of one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *mut RmrlGtsEngine) -> i32 {
+    guard(|| unsafe {
+        let config = config_from_c(&*checked(config)?)?;
+        checked_mut(out)?;
+        let engine = Box::new(RmrlGtsEngine { engine: Engine::new(config)?, heap: true });
+        put(out, Box::into_raw(engine))
+    })
+}
+
+/// Releases an engine made by `rmrl_gts_new`. NULL and engines made by
+/// `rmrl_gts_init` are ignored.
+///
+/// # Safety
+/// `engine` must be NULL or an engine not yet freed.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_free(engine: *mut RmrlGtsEngine) {
+    let _ = guard(|| unsafe {
+        if let Ok(p) = checked_mut(engine) {
+            if (*p).heap {
+                drop(Box::from_raw(p));
+            }
+        }
+        Ok(())
+    });
+}
+
+/// The engine's configuration.
+///
+/// # Safety
+/// Pointers NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_get_config(engine: *const RmrlGtsEngine, out: *mut RmrlGtsConfig) -> i32 {
+    guard(|| unsafe { put(out, config_to_c(engine_ref(engine)?.config())) })
+}
+
+/// Coordinates per task (1 or 2) and bins along x and y (ny = 1 in 1D).
+///
+/// # Safety
+/// Pointers NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_shape(
+    engine: *const RmrlGtsEngine,
+    dim: *mut usize,
+    bins_x: *mut usize,
+    bins_y: *mut usize,
+) -> i32 {
+    guard(|| unsafe {
+        let space = engine_ref(engine)?.space();
+        let (nx, ny) = space.shape();
+        for p in [dim, bins_x, bins_y] {
+            checked_mut(p)?;
+        }
+        put(dim, space.dim())?;
+        put(bins_x, nx)?;
+        put(bins_y, ny)
+    })
+}
+
+/// The epoch the next `rmrl_gts_next_tasks` (or pending `rmrl_gts_record`) is for.
+///
+/// # Safety
+/// Pointers NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_epoch(engine: *const RmrlGtsEngine, epoch: *mut u32) -> i32 {
+    guard(|| unsafe { put(epoch, engine_ref(engine)?.epoch()) })
+}
+
+/// Draws epoch `epoch`'s tasks into `tasks`, which holds `capacity` tasks of
+/// `dim` doubles each (x then y in 2D); writes the task count to `count`.
+///
+/// # Safety
+/// `tasks` NULL or valid for writes of `capacity · dim` doubles; others NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_next_tasks(
+    engine: *mut RmrlGtsEngine,
+    epoch: u32,
+    tasks: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+) -> i32 {
+    guard(|| unsafe {
+        let e = engine_mut(engine)?;
+        let dim = e.space().dim();
+        checked_mut(count)?;
+        let n = e.config().tasks_per_epoch as usize;
+        let out = output(tasks, capacity.min(n) * dim)?;
+        if capacity < n {
+            return Err(Error::BufferTooSmall.into());
+        }
+        let drawn = e.next_tasks(epoch)?;
+        for (chunk, t) in out.chunks_exact_mut(dim).zip(drawn) {
+            chunk.copy_from_slice(&t[..dim]);
+        }
+        put(count, drawn.len())
+    })
+}
+
+/// Records `count` tasks (`dim` doubles each) and their scores for epoch `epoch`.
+///
+/// # Safety
+/// `tasks` NULL or valid for `count · dim` doubles, `scores` for `count` doubles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_record(
+    engine: *mut RmrlGtsEngine,
+    epoch: u32,
+    tasks: *const f64,
+    scores: *const f64,
+    count: usize,
+) -> i32 {
+    guard(|| unsafe {
+        let e = engine_mut(engine)?;
+        let dim = e.space().dim();
+        if count > RMRL_GTS_MAX_TASKS {
+            checked(tasks)?;
+            checked(scores)?;
+            return Err(Error::LengthOverCapacity.into());
+        }
+        let coords = input(tasks, count * dim)?;
+        let scores = input(scores, count)?;
+        let mut points = [[0.0; 2]; RMRL_GTS_MAX_TASKS];
+        for (p, c) in points.iter_mut().zip(coords.chunks_exact(dim)) {
+            p[..dim].copy_from_slice(c);
+        }
+        Ok(e.record(epoch, &points[..count], scores)?)
+    })
+}
+
+/// Approach I's regions in force (`RMRL_GTS_ERR_NO_REGIONS` for strategies
+/// without Approach I, and before epoch 0 is recorded).
+///
+/// # Safety
+/// Pointers NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_regions(engine: *const RmrlGtsEngine, out: *mut RmrlGtsRegions) -> i32 {
+    guard(|| unsafe {
+        let e = engine_ref(engine)?;
+        checked_mut(out)?;
+        let r = e.regions()?;
+        put(out, RmrlGtsRegions { tau_mean: e.tau_mean()?, m1: r.m1, m2: r.m2, expansions: r.expansions })
+    })
+}
+
+/// Copies one value per bin into `out` (bin order iy·nx + ix).
+///
+/// # Safety
+/// `out` NULL or valid for `capacity` doubles; `count` NULL or valid.
+unsafe fn per_bin(
+    engine: *const RmrlGtsEngine,
+    out: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+    fill: impl FnOnce(&Engine, &mut [f64]) -> Result<(), Error>,
+) -> i32 {
+    guard(|| unsafe {
+        let e = engine_ref(engine)?;
+        checked_mut(count)?;
+        let n = e.space().bin_count();
+        let out = output(out, capacity.min(n))?;
+        if capacity < n {
+            return Err(Error::BufferTooSmall.into());
+        }
+        fill(e, out)?;
+        put(count, n)
+    })
+}
+
+/// Each bin's centre difficulty d(centre).
+///
+/// # Safety
+/// See `per_bin`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_bin_difficulty(
+    engine: *const RmrlGtsEngine,
+    out: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+) -> i32 {
+    unsafe {
+        per_bin(engine, out, capacity, count, |e, out| {
+            for (b, o) in out.iter_mut().enumerate() {
+                *o = e.space().bin_difficulty(b);
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Each bin's f: the epoch-weighted score, spline-filled where unsampled.
+///
+/// # Safety
+/// See `per_bin`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
+    unsafe { per_bin(engine, out, capacity, count, |e, out| Ok(out.copy_from_slice(e.f()))) }
+}
+
+/// Each bin's f̄: min-max normalised f.
+///
+/// # Safety
+/// See `per_bin`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_f_bar(
+    engine: *const RmrlGtsEngine,
+    out: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+) -> i32 {
+    unsafe { per_bin(engine, out, capacity, count, |e, out| Ok(out.copy_from_slice(e.f_bar()))) }
+}
+
+/// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code) and
+/// renormalised there: the distribution of a prioritised draw from it.
+///
+/// # Safety
+/// See `per_bin`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_p(
+    engine: *const RmrlGtsEngine,
+    region: i32,
+    out: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+) -> i32 {
+    unsafe {
+        per_bin(engine, out, capacity, count, |e, out| {
+            let region: Option<Region> = Region::from_code(region)?;
+            e.probabilities(region, out).map(drop)
+        })
+    }
+}
+
+/// The length of the engine's snapshot now (at most `RMRL_GTS_MAX_SNAPSHOT_LEN`).
+///
+/// # Safety
+/// Pointers NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_snapshot_len(engine: *const RmrlGtsEngine, len: *mut usize) -> i32 {
+    guard(|| unsafe { put(len, engine_ref(engine)?.snapshot_len()) })
+}
+
+/// Saves the engine into `buffer` (`capacity` bytes); writes the length to `len`.
+///
+/// # Safety
+/// `buffer` NULL or valid for `capacity` bytes; others NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_save(
+    engine: *const RmrlGtsEngine,
+    buffer: *mut u8,
+    capacity: usize,
+    len: *mut usize,
+) -> i32 {
+    guard(|| unsafe {
+        let e = engine_ref(engine)?;
+        checked_mut(len)?;
+        let written = e.save(output(buffer, capacity)?)?;
+        put(len, written)
+    })
+}
+
+/// Replaces the engine's whole state (configuration included) by a snapshot.
+/// A refused snapshot leaves the engine unchanged.
+///
+/// # Safety
+/// `buffer` NULL or valid for `len` bytes; `engine` NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_restore(engine: *mut RmrlGtsEngine, buffer: *const u8, len: usize) -> i32 {
+    guard(|| unsafe {
+        let e = engine_mut(engine)?;
+        *e = Engine::restore(input(buffer, len)?)?;
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integer_codes_agree_with_the_core() {
+        assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_SYMMETRIC_2D), Ok(SpaceKind::Symmetric2D));
+        assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_SYMMETRIC_1D), Ok(SpaceKind::Symmetric1D));
+        assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_ONE_SIDED_1D), Ok(SpaceKind::OneSided1D));
+        assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_UNIFORM), Ok(Strategy::Uniform));
+        assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_APPROACH1), Ok(Strategy::Approach1));
+        assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_APPROACH2), Ok(Strategy::Approach2));
+        assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_RMRL_GTS), Ok(Strategy::RmrlGts));
+        assert_eq!(WeightMode::from_code(RMRL_GTS_WEIGHT_PAPER), Ok(WeightMode::Paper));
+        assert_eq!(WeightMode::from_code(RMRL_GTS_WEIGHT_WEIGHTED_MEAN), Ok(WeightMode::WeightedMean));
+        assert_eq!(Region::from_code(RMRL_GTS_REGION_ALL), Ok(None));
+        assert_eq!(Region::from_code(RMRL_GTS_REGION_EASY), Ok(Some(Region::Easy)));
+        assert_eq!(Region::from_code(RMRL_GTS_REGION_MIDDLE), Ok(Some(Region::Middle)));
+        assert_eq!(Region::from_code(RMRL_GTS_REGION_DIFFICULT), Ok(Some(Region::Difficult)));
+        assert_eq!(RMRL_GTS_MAX_TASKS, rmrl_gts_core::MAX_TASKS);
+        assert_eq!(RMRL_GTS_MAX_BINS_PER_AXIS, rmrl_gts_core::MAX_BINS_PER_AXIS);
+        assert_eq!(RMRL_GTS_MAX_SNAPSHOT_LEN, rmrl_gts_core::MAX_SNAPSHOT_LEN);
+    }
+
+    #[test]
+    fn every_status_has_its_own_code_and_message() {
+        let mut codes: Vec<i32> = Error::ALL.iter().map(|&e| error_code(e)).collect();
+        codes.extend([RMRL_GTS_OK, RMRL_GTS_ERR_NULL_POINTER, RMRL_GTS_ERR_MISALIGNED, RMRL_GTS_ERR_INTERNAL]);
+        let mut seen = std::collections::HashSet::new();
+        for code in codes {
+            let m = unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(code)) }.to_str().unwrap();
+            assert!(!m.is_empty() && m != "unknown status code", "code {code}");
+            assert!(seen.insert(m), "code {code} repeats a message");
+        }
+        for &e in &Error::ALL {
+            let m = unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(error_code(e))) };
+            assert_eq!(m.to_str().unwrap(), e.message());
+        }
+        let unknown = unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(-7)) };
+        assert_eq!(unknown.to_str().unwrap(), "unknown status code");
+    }
+}

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Proves the core is no_std and allocation-free by building it twice:
+#  1. on the host, linked into a no_std staticlib with a panic handler and no
+#     global allocator (checks/nostd), with -C panic=abort;
+#  2. for thumbv7em-none-eabihf (a target with no std at all), when rustup can
+#     install that target here. Where it cannot, step 1 stands alone and says so.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+cargo rustc -p rmrl-gts-nostd-check --release --quiet -- -C panic=abort
+echo "no_std check: host staticlib without std or allocator built"
+target=thumbv7em-none-eabihf
+if ! rustup target list --installed 2>/dev/null | grep -qx "$target"; then
+  rustup target add "$target" >/dev/null 2>&1 || true
+fi
+if rustup target list --installed 2>/dev/null | grep -qx "$target"; then
+  cargo build -p rmrl-gts-core --release --quiet --target "$target"
+  echo "no_std check: core built for $target"
+else
+  echo "no_std check: $target could not be installed here; host check only"
+fi

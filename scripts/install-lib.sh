@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs librmrl_gts (.so and .a), its header and rmrl_gts.pc under PREFIX
+# (default /usr/local). Usage: scripts/install-lib.sh [PREFIX]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+prefix=${1:-/usr/local}
+version=$(sed -n 's/^version = "\(.*\)"/\1/p' "$root/Cargo.toml" | head -n 1)
+cargo build --release -p rmrl-gts-ffi --quiet --manifest-path "$root/Cargo.toml"
+install -d "$prefix/lib/pkgconfig" "$prefix/include"
+install -m 644 "$root/target/release/librmrl_gts.a" "$prefix/lib/"
+install -m 755 "$root/target/release/librmrl_gts.so" "$prefix/lib/"
+install -m 644 "$root/include/rmrl_gts.h" "$prefix/include/"
+cat > "$prefix/lib/pkgconfig/rmrl_gts.pc" <<PC
+prefix=$prefix
+libdir=\${prefix}/lib
+includedir=\${prefix}/include
+
+Name: rmrl_gts
+Description: RMRL-GTS curriculum engine for meta-RL task sampling
+Version: $version
+Cflags: -I\${includedir}
+Libs: -L\${libdir} -lrmrl_gts
+Libs.private: -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
+PC
+echo "installed librmrl_gts $version under $prefix"
