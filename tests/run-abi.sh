@@ -26,7 +26,9 @@ run() {
     "$out/$1"
   fi
 }
+cc $cflags tests/c/readme_example.c "$lib/librmrl_gts.a" $static_libs -o "$out/readme_example"
 for bin in c_static c_shared cpp_static cpp_shared; do run "$bin"; done
+run readme_example && echo "README example: 1 passed, 0 failed"
 
 echo "== python ctypes"
 python3 tests/python/drive.py "$lib/librmrl_gts.so"

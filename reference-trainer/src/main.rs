@@ -1,1 +1,9 @@
-fn main() {}
+use clap::Parser;
+use rmrl_gts_trainer::cli::{Cli, run};
+
+fn main() {
+    if let Err(e) = run(Cli::parse()) {
+        eprintln!("rmrl-gts: {e}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,277 @@
+//! The `rmrl-gts` command line: `train` and `eval`.
+
+use crate::env::EnvKind;
+use crate::eval::{EvalRecord, evaluate, navigation_summary};
+use crate::plots;
+use crate::run::{RunConfig, StrategyName, WeightName};
+use crate::trainer::{EpochRecord, State, TaskRecord, run_epoch};
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+#[command(name = "rmrl-gts", version, about = "MAML-TRPO meta-training with RMRL-GTS curriculum task sampling")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Meta-train a policy; writes config, per-task and per-epoch CSVs, checkpoints and a learning curve.
+    Train(TrainArgs),
+    /// Evaluate a run's final policy on the paper's test tasks (SPEC §8).
+    Eval(EvalArgs),
+    /// Overlay the post-adaptation learning curves of several runs.
+    Compare(CompareArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Run folders written by `train`.
+    #[arg(long, num_args = 1.., required = true)]
+    pub runs: Vec<PathBuf>,
+    /// Output stem: writes STEM.png and STEM.svg.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Every option overrides the config file, which overrides SPEC §7's defaults.
+#[derive(Args, Debug, Default)]
+pub struct TrainArgs {
+    /// Output folder of the run.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// A TOML file with any RunConfig fields.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Continue the run in --out from its last checkpoint.
+    #[arg(long)]
+    pub resume: bool,
+    #[arg(long, value_enum)]
+    pub env: Option<EnvKind>,
+    #[arg(long, value_enum)]
+    pub strategy: Option<StrategyName>,
+    #[arg(long, value_enum)]
+    pub weight_mode: Option<WeightName>,
+    /// N_epoch.
+    #[arg(long)]
+    pub epochs: Option<u32>,
+    /// Tasks per epoch.
+    #[arg(long)]
+    pub tasks: Option<u32>,
+    /// Episodes per task and phase (N_samples).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    #[arg(long)]
+    pub horizon: Option<usize>,
+    /// L of the training box [−L, L]² (navigation) or the top velocity.
+    #[arg(long)]
+    pub half_width: Option<f64>,
+    #[arg(long)]
+    pub seed: Option<u64>,
+    #[arg(long)]
+    pub checkpoint_every: Option<u32>,
+    /// Stop after this many epochs in this invocation (the schedule still spans --epochs).
+    #[arg(long)]
+    pub stop_after: Option<u32>,
+}
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// The run folder written by `train`.
+    #[arg(long)]
+    pub run: PathBuf,
+    /// Episodes per test task and phase (default: the run's).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// Seed of the evaluation's random streams.
+    #[arg(long, default_value_t = 1_000_003)]
+    pub seed: u64,
+    /// Evaluate every k-th test task only (1: the full SPEC §8 set).
+    #[arg(long, default_value_t = 1)]
+    pub stride: usize,
+}
+
+pub type CliResult<T> = Result<T, String>;
+
+fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> String + '_ {
+    move |e| format!("{}: {e}", what.display())
+}
+
+pub fn resolve_config(args: &TrainArgs) -> CliResult<RunConfig> {
+    let mut c = match &args.config {
+        Some(path) => toml::from_str(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))?,
+        None => RunConfig::default(),
+    };
+    macro_rules! set {
+        ($($field:ident),*) => { $(if let Some(v) = args.$field.clone() { c.$field = v; })* };
+    }
+    set!(env, strategy, weight_mode, epochs, tasks, episodes, horizon, half_width, seed, checkpoint_every);
+    Ok(c)
+}
+
+fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
+    let mut w = csv::Writer::from_path(path).map_err(io(path))?;
+    for r in rows {
+        w.serialize(r).map_err(io(path))?;
+    }
+    w.flush().map_err(io(path))
+}
+
+fn read_csv<T: DeserializeOwned>(path: &Path) -> CliResult<Vec<T>> {
+    csv::Reader::from_path(path).map_err(io(path))?.deserialize().collect::<Result<_, _>>().map_err(io(path))
+}
+
+fn append_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
+    let fresh = !path.exists();
+    let file = fs::OpenOptions::new().create(true).append(true).open(path).map_err(io(path))?;
+    let mut w = csv::WriterBuilder::new().has_headers(fresh).from_writer(file);
+    for r in rows {
+        w.serialize(r).map_err(io(path))?;
+    }
+    w.flush().map_err(io(path))
+}
+
+fn write_json<T: Serialize>(path: &Path, value: &T) -> CliResult<()> {
+    fs::write(path, serde_json::to_string_pretty(value).map_err(io(path))?).map_err(io(path))
+}
+
+/// The files of a run folder.
+pub struct RunFiles {
+    pub config: PathBuf,
+    pub checkpoint: PathBuf,
+    pub training: PathBuf,
+    pub epochs: PathBuf,
+    pub curve: PathBuf,
+    pub eval: PathBuf,
+    pub summary: PathBuf,
+    pub heatmap: PathBuf,
+}
+
+impl RunFiles {
+    pub fn new(dir: &Path) -> Self {
+        RunFiles {
+            config: dir.join("config.toml"),
+            checkpoint: dir.join("checkpoint.json"),
+            training: dir.join("training.csv"),
+            epochs: dir.join("epochs.csv"),
+            curve: dir.join("learning_curve"),
+            eval: dir.join("eval.csv"),
+            summary: dir.join("summary.json"),
+            heatmap: dir.join("heatmap"),
+        }
+    }
+}
+
+fn load_state(files: &RunFiles) -> CliResult<State> {
+    let text = fs::read_to_string(&files.checkpoint).map_err(io(&files.checkpoint))?;
+    serde_json::from_str(&text).map_err(io(&files.checkpoint))
+}
+
+/// Trains; returns the final state.
+pub fn train(args: &TrainArgs) -> CliResult<State> {
+    let files = RunFiles::new(&args.out);
+    let (mut state, mut engine) = if args.resume {
+        let state = load_state(&files)?;
+        let requested = resolve_config(&TrainArgs { config: Some(files.config.clone()), ..Default::default() })?;
+        if requested != state.config {
+            return Err("config.toml differs from the checkpoint's config".into());
+        }
+        // Drop rows written after the checkpoint: they are re-run identically.
+        let keep = |e: u32| e < state.epoch;
+        let tasks: Vec<TaskRecord> = read_csv(&files.training)?.into_iter().filter(|r: &TaskRecord| keep(r.epoch)).collect();
+        let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?.into_iter().filter(|r: &EpochRecord| keep(r.epoch)).collect();
+        write_csv(&files.training, &tasks)?;
+        write_csv(&files.epochs, &epochs)?;
+        let engine = state.engine()?;
+        (state, engine)
+    } else {
+        if files.checkpoint.exists() {
+            return Err(format!("{} holds a run: pass --resume or choose another --out", args.out.display()));
+        }
+        fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+        let config = resolve_config(args)?;
+        fs::write(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?).map_err(io(&files.config))?;
+        for f in [&files.training, &files.epochs] {
+            let _ = fs::remove_file(f);
+        }
+        State::new(config)?
+    };
+    let total = state.config.epochs;
+    let stop = args.stop_after.map_or(total, |n| (state.epoch + n).min(total));
+    let bar = ProgressBar::new(u64::from(total)).with_position(u64::from(state.epoch));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} epochs  {msg}  [{elapsed_precise} < {eta_precise}]")
+            .map_err(|e| e.to_string())?,
+    );
+    while state.epoch < stop {
+        let (tasks, summary) = run_epoch(&mut state, &mut engine)?;
+        append_csv(&files.training, &tasks)?;
+        append_csv(&files.epochs, std::slice::from_ref(&summary))?;
+        bar.set_message(format!("return before {:8.2}  after {:8.2}", summary.mean_pre, summary.mean_post));
+        bar.inc(1);
+        if state.epoch % state.config.checkpoint_every.max(1) == 0 || state.epoch == stop {
+            write_json(&files.checkpoint, &state)?;
+        }
+    }
+    bar.finish();
+    let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?;
+    let title = format!("{}, {}, seed {}", state.config.env.label(), state.config.strategy.label(), state.config.seed);
+    plots::learning_curve(&epochs, &title, &files.curve)?;
+    Ok(state)
+}
+
+/// Evaluates a run's final policy; returns the records.
+pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
+    let files = RunFiles::new(&args.run);
+    let state = load_state(&files)?;
+    let config = &state.config;
+    let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(args.stride.max(1)).collect();
+    let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), args.seed);
+    write_csv(&files.eval, &records)?;
+    match config.env {
+        EnvKind::Navigation => {
+            let summary = navigation_summary(&records, config.half_width);
+            write_json(&files.summary, &summary)?;
+            let title = format!("{}, L = {}, after adaptation (mean {:.2})", config.strategy.label(), config.half_width, summary.mean_post);
+            plots::navigation_heatmap(&records, config.half_width, &title, &files.heatmap)?;
+        }
+    }
+    Ok(records)
+}
+
+/// Overlays the runs' post-adaptation learning curves, labelled by strategy.
+pub fn compare(args: &CompareArgs) -> CliResult<()> {
+    let mut series = Vec::new();
+    for dir in &args.runs {
+        let files = RunFiles::new(dir);
+        let state = load_state(&files)?;
+        let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?;
+        series.push((format!("{}, seed {}", state.config.strategy.label(), state.config.seed), epochs));
+    }
+    plots::compare_curves(&series, "Mean return after adaptation", &args.out)
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> CliResult<()> {
+    match cli.command {
+        Command::Train(args) => {
+            let state = train(&args)?;
+            println!("trained {} epochs; results in {}", state.epoch, args.out.display());
+        }
+        Command::Eval(args) => {
+            eval(&args)?;
+            let files = RunFiles::new(&args.run);
+            println!("evaluation: {}, {}, {}.png/.svg", files.eval.display(), files.summary.display(), files.heatmap.display());
+        }
+        Command::Compare(args) => {
+            compare(&args)?;
+            println!("comparison: {}.png/.svg", args.out.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,123 @@
+//! A run's configuration: SPEC §7's defaults, overridable from a TOML file and the CLI.
+
+use crate::env::EnvKind;
+use crate::maml::Hyper;
+use rmrl_gts_core::{Config, Strategy, WeightMode};
+use serde::{Deserialize, Serialize};
+
+/// The sampling strategy, as the CLI and config files spell it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum StrategyName {
+    /// MAML's uniform task sampling.
+    Uniform,
+    Approach1,
+    Approach2,
+    RmrlGts,
+}
+
+impl StrategyName {
+    /// The name the paper's figures use.
+    pub fn label(self) -> &'static str {
+        match self {
+            StrategyName::Uniform => "MAML (uniform)",
+            StrategyName::Approach1 => "Approach I",
+            StrategyName::Approach2 => "Approach II",
+            StrategyName::RmrlGts => "RMRL-GTS",
+        }
+    }
+}
+
+impl From<StrategyName> for Strategy {
+    fn from(s: StrategyName) -> Self {
+        match s {
+            StrategyName::Uniform => Strategy::Uniform,
+            StrategyName::Approach1 => Strategy::Approach1,
+            StrategyName::Approach2 => Strategy::Approach2,
+            StrategyName::RmrlGts => Strategy::RmrlGts,
+        }
+    }
+}
+
+/// The epoch weighting of Approach II's scores.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum WeightName {
+    Paper,
+    WeightedMean,
+}
+
+impl From<WeightName> for WeightMode {
+    fn from(w: WeightName) -> Self {
+        match w {
+            WeightName::Paper => WeightMode::Paper,
+            WeightName::WeightedMean => WeightMode::WeightedMean,
+        }
+    }
+}
+
+/// Everything that determines a run. Same config, same results.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub env: EnvKind,
+    pub strategy: StrategyName,
+    pub weight_mode: WeightName,
+    /// N_epoch: meta-iterations, and the length of Approach I's schedule.
+    pub epochs: u32,
+    /// N: tasks per epoch.
+    pub tasks: u32,
+    /// N_samples: episodes per task and phase.
+    pub episodes: usize,
+    pub horizon: usize,
+    /// L of the [−L, L]² box (navigation) or the top velocity (velocity tasks).
+    pub half_width: f64,
+    pub hidden: Vec<usize>,
+    pub n_interval: u32,
+    pub bin_width: f64,
+    pub delta: f64,
+    pub seed: u64,
+    pub checkpoint_every: u32,
+    pub hyper: Hyper,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            env: EnvKind::Navigation,
+            strategy: StrategyName::RmrlGts,
+            weight_mode: WeightName::Paper,
+            epochs: 200,
+            tasks: 20,
+            episodes: 20,
+            horizon: 100,
+            half_width: 0.5,
+            hidden: vec![64, 64],
+            n_interval: 10,
+            bin_width: 0.1,
+            delta: 0.1,
+            seed: 0,
+            checkpoint_every: 10,
+            hyper: Hyper::default(),
+        }
+    }
+}
+
+impl RunConfig {
+    /// The curriculum engine's configuration for this run.
+    pub fn engine_config(&self) -> Config {
+        Config {
+            strategy: self.strategy.into(),
+            weight_mode: self.weight_mode.into(),
+            bin_width: self.bin_width,
+            delta: self.delta,
+            tasks_per_epoch: self.tasks,
+            n_epoch: self.epochs,
+            n_interval: self.n_interval,
+            seed: self.seed,
+            ..self.env.engine_config(self.half_width)
+        }
+    }
+}

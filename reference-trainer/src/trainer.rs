@@ -1,0 +1,139 @@
+//! The meta-training loop: each epoch asks the engine for its tasks, samples
+//! and adapts on each in parallel, records the post-adaptation scores back
+//! into the engine, and takes one TRPO meta-step.
+
+use crate::maml::{Inner, StepReport, TaskStep, trpo_step};
+use crate::policy::Policy;
+use crate::rollout::sample;
+use crate::run::RunConfig;
+use crate::seeds::{Phase, stream};
+use rayon::prelude::*;
+use rmrl_gts_core::{Engine, Point};
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// One training task's result in one epoch (the data of the paper's Fig. 5).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TaskRecord {
+    pub epoch: u32,
+    pub task_x: f64,
+    pub task_y: f64,
+    /// Mean return of the train episodes (policy θ, before adaptation).
+    pub pre: f64,
+    /// Mean return of the valid episodes (policy θ', after adaptation): the engine's score.
+    pub post: f64,
+}
+
+/// One epoch's summary, with where its time went.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct EpochRecord {
+    pub epoch: u32,
+    pub mean_pre: f64,
+    pub mean_post: f64,
+    pub accepted: bool,
+    pub step_fraction: f64,
+    pub kl: f64,
+    pub sampling_s: f64,
+    pub inner_s: f64,
+    pub meta_gradient_s: f64,
+    pub cg_s: f64,
+    pub line_search_s: f64,
+}
+
+/// The state that a checkpoint holds: enough to continue bit for bit.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct State {
+    pub config: RunConfig,
+    /// The next epoch to run.
+    pub epoch: u32,
+    pub theta: Vec<f64>,
+    /// The engine's own snapshot (`Engine::save`), hex-encoded.
+    pub engine: String,
+}
+
+pub fn policy_for(config: &RunConfig) -> Policy {
+    Policy::new(config.env.obs_dim(), &config.hidden, config.env.act_dim())
+}
+
+impl State {
+    pub fn new(config: RunConfig) -> Result<(State, Engine), String> {
+        let engine = Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?;
+        let theta = policy_for(&config).init(&mut stream(config.seed, 0, 0, Phase::Init));
+        let snapshot = snapshot_hex(&engine);
+        Ok((State { config, epoch: 0, theta, engine: snapshot }, engine))
+    }
+
+    pub fn engine(&self) -> Result<Engine, String> {
+        let bytes = (0..self.engine.len() / 2)
+            .map(|i| u8::from_str_radix(&self.engine[2 * i..2 * i + 2], 16))
+            .collect::<Result<Vec<u8>, _>>()
+            .map_err(|e| format!("checkpoint engine bytes: {e}"))?;
+        Engine::restore(&bytes).map_err(|e| format!("checkpoint engine: {e}"))
+    }
+}
+
+pub fn snapshot_hex(engine: &Engine) -> String {
+    let mut bytes = vec![0u8; engine.snapshot_len()];
+    // The buffer is exactly snapshot_len() long.
+    let n = engine.save(&mut bytes).unwrap_or(0);
+    bytes[..n].iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Samples, adapts and re-samples one task: its meta-step share and its record.
+fn task_step(config: &RunConfig, policy: &Policy, theta: &[f64], epoch: u32, index: usize, task: Point) -> (TaskStep, TaskRecord, Duration, Duration) {
+    let h = &config.hyper;
+    let (kind, episodes, horizon) = (config.env, config.episodes, config.horizon);
+    let clock = Instant::now();
+    let train = sample(kind, policy, theta, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Train));
+    let mut sampling = clock.elapsed();
+    let clock = Instant::now();
+    let inner = Inner::new(policy, theta, train, h);
+    let inner_time = clock.elapsed();
+    let clock = Instant::now();
+    let valid = sample(kind, policy, &inner.adapted, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Valid));
+    sampling += clock.elapsed();
+    let record = TaskRecord { epoch, task_x: task[0], task_y: task[1], pre: inner.train.mean_return(), post: valid.mean_return() };
+    (TaskStep::new(policy, inner, valid, h), record, sampling, inner_time)
+}
+
+/// Runs one epoch: engine tasks → adaptation → engine record → TRPO step.
+pub fn run_epoch(state: &mut State, engine: &mut Engine) -> Result<(Vec<TaskRecord>, EpochRecord), String> {
+    let config = state.config.clone();
+    let policy = policy_for(&config);
+    let epoch = state.epoch;
+    let tasks: Vec<Point> = engine.next_tasks(epoch).map_err(|e| format!("next_tasks({epoch}): {e}"))?.to_vec();
+    let clock = Instant::now();
+    let results: Vec<_> =
+        tasks.par_iter().enumerate().map(|(i, &task)| task_step(&config, &policy, &state.theta, epoch, i, task)).collect();
+    let parallel_wall = clock.elapsed().as_secs_f64();
+    let (mut steps, mut records) = (Vec::new(), Vec::new());
+    let (mut sampling, mut inner) = (Duration::ZERO, Duration::ZERO);
+    for (step, record, s, i) in results {
+        steps.push(step);
+        records.push(record);
+        sampling += s;
+        inner += i;
+    }
+    let scores: Vec<f64> = records.iter().map(|r| r.post).collect();
+    engine.record(epoch, &tasks, &scores).map_err(|e| format!("record({epoch}): {e}"))?;
+    let report: StepReport = trpo_step(&policy, &mut state.theta, &steps, &config.hyper);
+    state.epoch += 1;
+    state.engine = snapshot_hex(engine);
+    let mean = |f: fn(&TaskRecord) -> f64| records.iter().map(f).sum::<f64>() / records.len() as f64;
+    // The parallel phase's wall time, split by the workers' summed time in each part.
+    let sampling_share = sampling.as_secs_f64() / (sampling + inner).as_secs_f64().max(1e-12);
+    let summary = EpochRecord {
+        epoch,
+        mean_pre: mean(|r| r.pre),
+        mean_post: mean(|r| r.post),
+        accepted: report.accepted,
+        step_fraction: report.step_fraction,
+        kl: report.kl,
+        sampling_s: parallel_wall * sampling_share,
+        inner_s: parallel_wall * (1.0 - sampling_share),
+        meta_gradient_s: report.meta_gradient_time.as_secs_f64(),
+        cg_s: report.cg_time.as_secs_f64(),
+        line_search_s: report.line_search_time.as_secs_f64(),
+    };
+    Ok((records, summary))
+}

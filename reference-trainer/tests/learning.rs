@@ -1,0 +1,78 @@
+//! Learning must be real: a small, seeded 2D-navigation run (8 tasks × 10
+//! episodes × 100 steps, 12 epochs) through the same engine-driven loop users
+//! run. Measured over seeds 0–3 for both strategies (release build): the last
+//! epoch's post-adaptation return beat its pre-adaptation return by 8.8 to
+//! 26.8, and beat epoch 0's post-adaptation return by 78 to 170. The asserted
+//! margins, 5 and 50, sit well inside that spread.
+
+use rmrl_gts_trainer::run::{RunConfig, StrategyName};
+use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
+
+fn run(strategy: StrategyName, seed: u64, epochs: u32) -> Vec<EpochRecord> {
+    let config = RunConfig { strategy, tasks: 8, episodes: 10, epochs, seed, ..RunConfig::default() };
+    let (mut state, mut engine) = State::new(config).unwrap();
+    (0..epochs).map(|_| run_epoch(&mut state, &mut engine).unwrap().1).collect()
+}
+
+fn assert_learns(strategy: StrategyName) {
+    let r = run(strategy, 0, 12);
+    let (first, last) = (&r[0], r.last().unwrap());
+    assert!(r.iter().all(|e| e.accepted), "{strategy:?}: every meta-step within the trust region");
+    assert!(
+        last.mean_post > last.mean_pre + 5.0,
+        "{strategy:?}: adaptation helps: pre {:.1}, post {:.1}",
+        last.mean_pre,
+        last.mean_post
+    );
+    assert!(
+        last.mean_post > first.mean_post + 50.0,
+        "{strategy:?}: meta-training helps: epoch 0 post {:.1}, last post {:.1}",
+        first.mean_post,
+        last.mean_post
+    );
+}
+
+#[test]
+fn maml_with_uniform_sampling_learns_2d_navigation() {
+    assert_learns(StrategyName::Uniform);
+}
+
+#[test]
+fn maml_with_rmrl_gts_sampling_learns_2d_navigation() {
+    assert_learns(StrategyName::RmrlGts);
+}
+
+#[test]
+fn same_seed_same_results_and_resume_continues_bit_for_bit() {
+    let config = RunConfig { tasks: 4, episodes: 4, horizon: 30, epochs: 6, seed: 7, ..RunConfig::default() };
+    let (mut a, mut engine_a) = State::new(config.clone()).unwrap();
+    for _ in 0..3 {
+        run_epoch(&mut a, &mut engine_a).unwrap();
+    }
+    // A checkpoint round trip (JSON, engine snapshot included) mid-run.
+    let saved: State = serde_json::from_str(&serde_json::to_string(&a).unwrap()).unwrap();
+    let (mut b, mut engine_b) = (saved.clone(), saved.engine().unwrap());
+    for _ in 0..3 {
+        let ra = run_epoch(&mut a, &mut engine_a).unwrap();
+        let rb = run_epoch(&mut b, &mut engine_b).unwrap();
+        assert_eq!(serde_json::to_string(&ra.0).unwrap(), serde_json::to_string(&rb.0).unwrap());
+    }
+    assert_eq!(a.theta, b.theta);
+    assert_eq!(a.engine, b.engine);
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let config = RunConfig { tasks: 4, episodes: 4, horizon: 30, epochs: 4, seed: 3, ..RunConfig::default() };
+    let theta_with = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let (mut s, mut e) = State::new(config.clone()).unwrap();
+            for _ in 0..2 {
+                run_epoch(&mut s, &mut e).unwrap();
+            }
+            s.theta
+        })
+    };
+    assert_eq!(theta_with(1), theta_with(3));
+}

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The main job on the embedded default: meta-trains a 2D-navigation policy
+# with RMRL-GTS task sampling (SPEC §7 defaults: 20 tasks x 20 episodes x 100
+# steps per epoch; 30 epochs here), evaluates it on the paper's test grid and
+# prints where its results and figures are. Usage: scripts/run-main.sh [OUT]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+bash scripts/setup.sh
+out=${1:-runs/main}
+cargo build --locked --release -p rmrl-gts-trainer --quiet
+bin=target/release/rmrl-gts
+rm -rf "$out"
+"$bin" train --out "$out" --epochs 30
+"$bin" eval --run "$out"
+echo
+echo "results in $out:"
+echo "  training.csv       every training task: epoch, task, score before / after adaptation"
+echo "  epochs.csv         per-epoch means, trust-region step and timings"
+echo "  learning_curve.png (and .svg)"
+echo "  eval.csv, summary.json   the 625 test goals over [-3, 3]^2 (Table 3 metric: mean_post)"
+echo "  heatmap.png (and .svg)   score after adaptation over the test grid (Fig. 9)"
