@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Sets up and runs every test of the project: the Rust test suites, the
-# no_std/no-alloc build proofs, and the C, C++ and Python callers of the ABI.
+# Sets up and runs every test of the project: the Rust test suites (MuJoCo ones
+# included, on MuJoCo installed by scripts/setup-mujoco.sh), the no_std/no-alloc
+# build proofs, and the C, C++ and Python callers of the ABI.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash scripts/setup.sh
-cargo test --locked
+bash scripts/setup-mujoco.sh
+# The default build (the main job's: 2D navigation, no MuJoCo) must keep compiling.
+cargo check --locked -p rmrl-gts-trainer --all-targets
+cargo test --locked --features rmrl-gts-trainer/mujoco
 bash scripts/check-nostd.sh
 bash tests/run-abi.sh
 echo "all tests passed"

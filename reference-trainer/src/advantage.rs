@@ -95,6 +95,8 @@ mod tests {
             actions: Mat::zeros(5, 1),
             rewards: vec![1.0, 2.0, 3.0, -1.0, 4.0],
             episodes: vec![0..3, 3..5],
+            env_time: Default::default(),
+            policy_time: Default::default(),
         }
     }
 
@@ -146,6 +148,8 @@ mod tests {
             actions: Mat::zeros(8, 1),
             rewards: vec![0.0; 8],
             episodes: vec![0..4, 4..8],
+            env_time: Default::default(),
+            policy_time: Default::default(),
         };
         let t = b.time_steps();
         let target: Vec<f64> = (0..8).map(|i| 2.0 + 3.0 * b.obs.row(i)[0] - t[i] as f64 / 100.0).collect();

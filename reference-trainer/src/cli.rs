@@ -1,7 +1,7 @@
 //! The `rmrl-gts` command line: `train` and `eval`.
 
 use crate::env::EnvKind;
-use crate::eval::{EvalRecord, evaluate, navigation_summary};
+use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation_summary, velocity_summary};
 use crate::plots;
 use crate::run::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{EpochRecord, State, TaskRecord, run_epoch};
@@ -27,6 +27,18 @@ pub enum Command {
     Eval(EvalArgs),
     /// Overlay the post-adaptation learning curves of several runs.
     Compare(CompareArgs),
+    /// Average several evaluated runs (seeds) per task, then the paper's table metrics (SPEC §8).
+    Aggregate(AggregateArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct AggregateArgs {
+    /// Evaluated run folders (same benchmark and test tasks), one per seed.
+    #[arg(long, num_args = 1.., required = true)]
+    pub runs: Vec<PathBuf>,
+    /// Output folder: aggregate.csv, summary.json and the figure.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -104,8 +116,8 @@ fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> String + '_ {
 
 pub fn resolve_config(args: &TrainArgs) -> CliResult<RunConfig> {
     let mut c = match &args.config {
-        Some(path) => toml::from_str(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))?,
-        None => RunConfig::default(),
+        Some(path) => RunConfig::from_toml(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))?,
+        None => RunConfig::for_env(args.env.unwrap_or(EnvKind::Navigation)),
     };
     macro_rules! set {
         ($($field:ident),*) => { $(if let Some(v) = args.$field.clone() { c.$field = v; })* };
@@ -150,6 +162,7 @@ pub struct RunFiles {
     pub eval: PathBuf,
     pub summary: PathBuf,
     pub heatmap: PathBuf,
+    pub scores: PathBuf,
 }
 
 impl RunFiles {
@@ -163,6 +176,7 @@ impl RunFiles {
             eval: dir.join("eval.csv"),
             summary: dir.join("summary.json"),
             heatmap: dir.join("heatmap"),
+            scores: dir.join("scores"),
         }
     }
 }
@@ -231,7 +245,7 @@ pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
     let state = load_state(&files)?;
     let config = &state.config;
     let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(args.stride.max(1)).collect();
-    let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), args.seed);
+    let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), args.seed)?;
     write_csv(&files.eval, &records)?;
     match config.env {
         EnvKind::Navigation => {
@@ -239,6 +253,12 @@ pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
             write_json(&files.summary, &summary)?;
             let title = format!("{}, L = {}, after adaptation (mean {:.2})", config.strategy.label(), config.half_width, summary.mean_post);
             plots::navigation_heatmap(&records, config.half_width, &title, &files.heatmap)?;
+        }
+        _ => {
+            let summary = velocity_summary(&records);
+            write_json(&files.summary, &summary)?;
+            let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
+            plots::velocity_scores(&records, config.half_width, &title, &files.scores)?;
         }
     }
     Ok(records)
@@ -256,6 +276,38 @@ pub fn compare(args: &CompareArgs) -> CliResult<()> {
     plots::compare_curves(&series, "Mean return after adaptation", &args.out)
 }
 
+/// Averages evaluated runs per task and computes the paper's metrics on the mean.
+pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
+    let mut evals = Vec::new();
+    let mut configs = Vec::new();
+    for dir in &args.runs {
+        let files = RunFiles::new(dir);
+        configs.push(load_state(&files)?.config);
+        evals.push(read_csv::<EvalRecord>(&files.eval)?);
+    }
+    let config = &configs[0];
+    if configs.iter().any(|c| (c.env, c.strategy, c.epochs, c.half_width) != (config.env, config.strategy, config.epochs, config.half_width)) {
+        return Err("aggregate runs of one benchmark, strategy, N_epoch and training box".into());
+    }
+    let band = average_over_seeds(&evals)?;
+    let mean: Vec<EvalRecord> = band.iter().map(SeedBand::mean).collect();
+    fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    let files = RunFiles::new(&args.out);
+    write_csv(&args.out.join("aggregate.csv"), &band)?;
+    let seeds: Vec<u64> = configs.iter().map(|c| c.seed).collect();
+    let title = format!("{}, {}, {} seeds", config.env.label(), config.strategy.label(), seeds.len());
+    match config.env {
+        EnvKind::Navigation => {
+            write_json(&files.summary, &navigation_summary(&mean, config.half_width))?;
+            plots::navigation_heatmap(&mean, config.half_width, &title, &files.heatmap)
+        }
+        _ => {
+            write_json(&files.summary, &velocity_summary(&mean))?;
+            plots::velocity_band(&band, config.half_width, &title, &files.scores)
+        }
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> CliResult<()> {
     match cli.command {
@@ -266,11 +318,15 @@ pub fn run(cli: Cli) -> CliResult<()> {
         Command::Eval(args) => {
             eval(&args)?;
             let files = RunFiles::new(&args.run);
-            println!("evaluation: {}, {}, {}.png/.svg", files.eval.display(), files.summary.display(), files.heatmap.display());
+            println!("evaluation: {}, {} and its figure", files.eval.display(), files.summary.display());
         }
         Command::Compare(args) => {
             compare(&args)?;
             println!("comparison: {}.png/.svg", args.out.display());
+        }
+        Command::Aggregate(args) => {
+            aggregate(&args)?;
+            println!("aggregate of {} runs in {}", args.runs.len(), args.out.display());
         }
     }
     Ok(())

@@ -22,9 +22,10 @@ pub struct EvalRecord {
 }
 
 /// Evaluates θ on `tasks`, `episodes` episodes per phase; `seed` picks the streams.
-pub fn evaluate(config: &RunConfig, theta: &[f64], tasks: &[Point], episodes: usize, seed: u64) -> Vec<EvalRecord> {
+pub fn evaluate(config: &RunConfig, theta: &[f64], tasks: &[Point], episodes: usize, seed: u64) -> Result<Vec<EvalRecord>, String> {
+    config.env.check_available()?;
     let policy = policy_for(config);
-    tasks
+    let records = tasks
         .par_iter()
         .enumerate()
         .map(|(i, &task)| {
@@ -35,7 +36,8 @@ pub fn evaluate(config: &RunConfig, theta: &[f64], tasks: &[Point], episodes: us
             let post = sample(kind, &policy, &adapted, task, episodes, horizon, &mut stream(seed, u64::MAX, i as u64, Phase::EvalPost));
             EvalRecord { task_x: task[0], task_y: task[1], pre: pre_score, post: post.mean_return() }
         })
-        .collect()
+        .collect();
+    Ok(records)
 }
 
 /// The paper's Table 3 metric and its pre-adaptation twin.
@@ -75,5 +77,138 @@ mod tests {
         let s = navigation_summary(&records, 0.5);
         assert_eq!((s.tasks, s.mean_post, s.mean_pre), (3, -14.0, -30.0));
         assert_eq!((s.mean_post_in_box, s.mean_pre_in_box), (-6.0, -15.0));
+    }
+}
+
+/// The paper's Tables 1 and 2 metrics over a score-per-velocity curve (SPEC §8).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VelocityMetrics {
+    pub highest_score: f64,
+    pub v_at_highest: f64,
+    pub mean_0_3: f64,
+    pub mean_0_5: f64,
+    /// Population variance over v ∈ [0, 3].
+    pub variance_0_3: f64,
+    /// R(v) − max R at v = 0, 1, 2, 3 (negative, as the tables print it).
+    pub bias_at_0: f64,
+    pub bias_at_1: f64,
+    pub bias_at_2: f64,
+    pub bias_at_3: f64,
+    /// The smallest v whose score is negative, if any.
+    pub min_v_negative: Option<f64>,
+}
+
+/// Metrics of (v, score) pairs, v on the 0.05 grid.
+pub fn velocity_metrics(curve: &[(f64, f64)]) -> VelocityMetrics {
+    let within = |lo: f64, hi: f64| curve.iter().filter(move |(v, _)| *v >= lo - 1e-9 && *v <= hi + 1e-9).map(|&(_, s)| s);
+    let mean = |it: &mut dyn Iterator<Item = f64>| {
+        let (sum, n) = it.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+        sum / n.max(1) as f64
+    };
+    let (v_at_highest, highest_score) = curve.iter().copied().fold((f64::NAN, f64::NEG_INFINITY), |b, p| if p.1 > b.1 { p } else { b });
+    let mean_0_3 = mean(&mut within(0.0, 3.0));
+    let variance_0_3 = mean(&mut within(0.0, 3.0).map(|s| (s - mean_0_3).powi(2)));
+    let at = |v: f64| curve.iter().find(|(x, _)| (x - v).abs() < 1e-9).map_or(f64::NAN, |&(_, s)| s - highest_score);
+    VelocityMetrics {
+        highest_score,
+        v_at_highest,
+        mean_0_3,
+        mean_0_5: mean(&mut within(0.0, 5.0)),
+        variance_0_3,
+        bias_at_0: at(0.0),
+        bias_at_1: at(1.0),
+        bias_at_2: at(2.0),
+        bias_at_3: at(3.0),
+        min_v_negative: curve.iter().filter(|(_, s)| *s < 0.0).map(|&(v, _)| v).reduce(f64::min),
+    }
+}
+
+/// The velocity evaluation's summary: metrics after and before adaptation.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct VelocitySummary {
+    pub tasks: usize,
+    pub after_adaptation: VelocityMetrics,
+    pub before_adaptation: VelocityMetrics,
+}
+
+pub fn velocity_summary(records: &[EvalRecord]) -> VelocitySummary {
+    let curve = |f: fn(&EvalRecord) -> f64| records.iter().map(|r| (r.task_x, f(r))).collect::<Vec<_>>();
+    VelocitySummary {
+        tasks: records.len(),
+        after_adaptation: velocity_metrics(&curve(|r| r.post)),
+        before_adaptation: velocity_metrics(&curve(|r| r.pre)),
+    }
+}
+
+#[cfg(test)]
+mod velocity_tests {
+    use super::*;
+
+    #[test]
+    fn velocity_metrics_worked_by_hand() {
+        // Scores 10 − 4·|v − 1| on v = 0, 0.5, …, 5: peak 10 at v = 1; 0 at v = 3.5 (not negative), −2 at v = 4.
+        let curve: Vec<(f64, f64)> = (0..=10).map(|i| 0.5 * i as f64).map(|v| (v, 10.0 - 4.0 * (v - 1.0f64).abs())).collect();
+        let m = velocity_metrics(&curve);
+        assert_eq!((m.highest_score, m.v_at_highest), (10.0, 1.0));
+        // v ∈ [0, 3]: 6, 8, 10, 8, 6, 4, 2 → mean 44/7; v ∈ [0, 5] adds 0, −2, −4, −6 → mean 32/11.
+        assert!((m.mean_0_3 - 44.0 / 7.0).abs() < 1e-12);
+        assert!((m.mean_0_5 - 32.0 / 11.0).abs() < 1e-12);
+        let var = [6.0, 8.0, 10.0, 8.0, 6.0, 4.0, 2.0].iter().map(|s: &f64| (s - 44.0 / 7.0).powi(2)).sum::<f64>() / 7.0;
+        assert!((m.variance_0_3 - var).abs() < 1e-12);
+        assert_eq!((m.bias_at_0, m.bias_at_1, m.bias_at_2, m.bias_at_3), (-4.0, 0.0, -4.0, -8.0));
+        assert_eq!(m.min_v_negative, Some(4.0));
+    }
+}
+
+/// Per-task mean over several runs' evaluations of the same tasks, with the
+/// per-task minimum and maximum over runs (SPEC §8: average over seeds first).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SeedBand {
+    pub task_x: f64,
+    pub task_y: f64,
+    pub pre: f64,
+    pub post: f64,
+    pub post_min: f64,
+    pub post_max: f64,
+}
+
+pub fn average_over_seeds(runs: &[Vec<EvalRecord>]) -> Result<Vec<SeedBand>, String> {
+    let first = runs.first().ok_or("no runs")?;
+    if runs.iter().any(|r| r.len() != first.len() || r.iter().zip(first).any(|(a, b)| (a.task_x, a.task_y) != (b.task_x, b.task_y))) {
+        return Err("the runs were evaluated on different tasks".into());
+    }
+    let n = runs.len() as f64;
+    Ok((0..first.len())
+        .map(|i| {
+            let posts = runs.iter().map(|r| r[i].post);
+            SeedBand {
+                task_x: first[i].task_x,
+                task_y: first[i].task_y,
+                pre: runs.iter().map(|r| r[i].pre).sum::<f64>() / n,
+                post: posts.clone().sum::<f64>() / n,
+                post_min: posts.clone().fold(f64::INFINITY, f64::min),
+                post_max: posts.fold(f64::NEG_INFINITY, f64::max),
+            }
+        })
+        .collect())
+}
+
+impl SeedBand {
+    pub fn mean(&self) -> EvalRecord {
+        EvalRecord { task_x: self.task_x, task_y: self.task_y, pre: self.pre, post: self.post }
+    }
+}
+
+#[cfg(test)]
+mod seed_tests {
+    use super::*;
+
+    #[test]
+    fn averaging_over_seeds_comes_before_the_metrics() {
+        let r = |post: f64| vec![EvalRecord { task_x: 0.5, task_y: 0.0, pre: 0.0, post }];
+        let band = average_over_seeds(&[r(1.0), r(3.0), r(8.0)]).unwrap();
+        assert_eq!((band[0].post, band[0].post_min, band[0].post_max), (4.0, 1.0, 8.0));
+        let other = vec![EvalRecord { task_x: 0.55, task_y: 0.0, pre: 0.0, post: 1.0 }];
+        assert!(average_over_seeds(&[r(1.0), other]).is_err());
     }
 }

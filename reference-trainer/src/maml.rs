@@ -257,6 +257,8 @@ mod tests {
             actions: Mat::from_vec(n, act_dim, (0..n * act_dim).map(|_| rng.next_unit() - 0.5).collect()),
             rewards: (0..n).map(|_| -rng.next_unit()).collect(),
             episodes,
+            env_time: Default::default(),
+            policy_time: Default::default(),
         }
     }
 

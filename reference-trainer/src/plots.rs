@@ -1,7 +1,7 @@
 //! The figures: learning curves and the 2D heat map of the test grid (paper Fig. 9),
 //! each as PNG and SVG.
 
-use crate::eval::EvalRecord;
+use crate::eval::{EvalRecord, SeedBand};
 use crate::trainer::EpochRecord;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -31,40 +31,6 @@ macro_rules! render {
         $draw(BitMapBackend::new(&stem.with_extension("png"), $size).into_drawing_area())?;
         $draw(SVGBackend::new(&stem.with_extension("svg"), $size).into_drawing_area())
     }};
-}
-
-/// Mean pre- and post-adaptation return per epoch.
-pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotResult {
-    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, epochs: &[EpochRecord], title: &str) -> PlotResult
-    where
-        DB::ErrorType: 'static,
-    {
-        area.fill(&WHITE).map_err(err)?;
-        let (lo, hi) = epochs.iter().flat_map(|e| [e.mean_pre, e.mean_post]).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let pad = 0.05 * (hi - lo).max(1.0);
-        let last = epochs.last().map_or(1, |e| e.epoch + 1);
-        let mut chart = ChartBuilder::on(&area)
-            .caption(title, ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0u32..last, (lo - pad)..(hi + pad))
-            .map_err(err)?;
-        chart.configure_mesh().x_desc("epoch").y_desc("mean return").label_style(("sans-serif", 14)).draw().map_err(err)?;
-        for (label, color, f) in [
-            ("before adaptation", RGBColor(120, 120, 120), (|e: &EpochRecord| e.mean_pre) as fn(&EpochRecord) -> f64),
-            ("after adaptation", RGBColor(31, 119, 180), |e: &EpochRecord| e.mean_post),
-        ] {
-            chart
-                .draw_series(LineSeries::new(epochs.iter().map(|e| (e.epoch, f(e))), color.stroke_width(2)))
-                .map_err(err)?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-        }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).position(SeriesLabelPosition::LowerRight).label_font(("sans-serif", 14)).draw().map_err(err)?;
-        area.present().map_err(err)
-    }
-    render!(stem, (900, 520), |a| draw(a, epochs, title))
 }
 
 /// Post-adaptation score over the 2D test grid, training box outlined (Fig. 9).
@@ -114,35 +80,148 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
     render!(stem, (720, 600), |a| draw(a, records, half_width, title))
 }
 
+
+/// One labelled line of a chart.
+struct Line {
+    label: String,
+    color: RGBColor,
+    points: Vec<(f64, f64)>,
+}
+
+/// A chart of lines, optionally with a shaded band of x (a training range)
+/// and a band of y around the lines (min and max over seeds).
+struct LineChart<'a> {
+    title: &'a str,
+    x_desc: &'a str,
+    y_desc: &'a str,
+    lines: Vec<Line>,
+    shade_x: Option<(f64, f64)>,
+    band: Vec<(f64, f64, f64)>,
+    legend: SeriesLabelPosition,
+}
+
+const GREY: RGBColor = RGBColor(120, 120, 120);
+const BLUE: RGBColor = RGBColor(31, 119, 180);
+
+fn draw_lines<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, c: &LineChart<'_>) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(err)?;
+    let band = c.band.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
+    let points = || c.lines.iter().flat_map(|l| l.points.iter().copied()).chain(band.clone());
+    let (x_lo, x_hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| (a.min(x), b.max(x)));
+    let (lo, hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, y)| (a.min(y), b.max(y)));
+    let pad = 0.05 * (hi - lo).max(1.0);
+    let (y_lo, y_hi) = (lo - pad, hi + pad);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(c.title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x_lo..x_hi.max(x_lo + 1.0), y_lo..y_hi)
+        .map_err(err)?;
+    chart.configure_mesh().x_desc(c.x_desc).y_desc(c.y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
+    if let Some((a, b)) = c.shade_x {
+        chart.draw_series(std::iter::once(Rectangle::new([(a, y_lo), (b, y_hi)], RGBColor(0, 200, 0).mix(0.08).filled()))).map_err(err)?;
+    }
+    if !c.band.is_empty() {
+        let outline: Vec<(f64, f64)> =
+            c.band.iter().map(|&(x, lo, _)| (x, lo)).chain(c.band.iter().rev().map(|&(x, _, hi)| (x, hi))).collect();
+        chart.draw_series(std::iter::once(Polygon::new(outline, BLUE.mix(0.2).filled()))).map_err(err)?;
+    }
+    for line in &c.lines {
+        let color = line.color;
+        chart
+            .draw_series(LineSeries::new(line.points.iter().copied(), color.stroke_width(2)))
+            .map_err(err)?
+            .label(line.label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(c.legend.clone())
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    area.present().map_err(err)
+}
+
+/// Mean pre- and post-adaptation return per epoch.
+pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotResult {
+    let line = |label: &str, color, f: fn(&EpochRecord) -> f64| Line {
+        label: label.into(),
+        color,
+        points: epochs.iter().map(|e| (f64::from(e.epoch), f(e))).collect(),
+    };
+    let chart = LineChart {
+        title,
+        x_desc: "epoch",
+        y_desc: "mean return",
+        lines: vec![line("before adaptation", GREY, |e| e.mean_pre), line("after adaptation", BLUE, |e| e.mean_post)],
+        shade_x: None,
+        band: Vec::new(),
+        legend: SeriesLabelPosition::LowerRight,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
 /// Several runs' post-adaptation curves on one chart.
 pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: &Path) -> PlotResult {
-    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, series: &[(String, Vec<EpochRecord>)], title: &str) -> PlotResult
-    where
-        DB::ErrorType: 'static,
-    {
-        area.fill(&WHITE).map_err(err)?;
-        let all = series.iter().flat_map(|(_, e)| e.iter().map(|r| r.mean_post));
-        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let pad = 0.05 * (hi - lo).max(1.0);
-        let last = series.iter().flat_map(|(_, e)| e.last().map(|r| r.epoch + 1)).max().unwrap_or(1);
-        let mut chart = ChartBuilder::on(&area)
-            .caption(title, ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0u32..last, (lo - pad)..(hi + pad))
-            .map_err(err)?;
-        chart.configure_mesh().x_desc("epoch").y_desc("mean return after adaptation").label_style(("sans-serif", 14)).draw().map_err(err)?;
-        for (i, (label, epochs)) in series.iter().enumerate() {
-            let color = Palette99::pick(i).to_rgba();
-            chart
-                .draw_series(LineSeries::new(epochs.iter().map(|e| (e.epoch, e.mean_post)), color.stroke_width(2)))
-                .map_err(err)?
-                .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-        }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).position(SeriesLabelPosition::LowerRight).label_font(("sans-serif", 14)).draw().map_err(err)?;
-        area.present().map_err(err)
-    }
-    render!(stem, (900, 520), |a| draw(a, series, title))
+    let lines = series
+        .iter()
+        .enumerate()
+        .map(|(i, (label, epochs))| {
+            let (r, g, b) = Palette99::pick(i).rgb();
+            Line { label: label.clone(), color: RGBColor(r, g, b), points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect() }
+        })
+        .collect();
+    let chart = LineChart {
+        title,
+        x_desc: "epoch",
+        y_desc: "mean return after adaptation",
+        lines,
+        shade_x: None,
+        band: Vec::new(),
+        legend: SeriesLabelPosition::LowerRight,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
+/// Score per target velocity, before and after adaptation, training range shaded.
+pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Path) -> PlotResult {
+    let line = |label: &str, color, f: fn(&EvalRecord) -> f64| Line {
+        label: label.into(),
+        color,
+        points: records.iter().map(|r| (r.task_x, f(r))).collect(),
+    };
+    let chart = LineChart {
+        title,
+        x_desc: "target velocity",
+        y_desc: "score (mean return)",
+        lines: vec![line("before adaptation", GREY, |r| r.pre), line("after adaptation", BLUE, |r| r.post)],
+        shade_x: Some((0.0, top)),
+        band: Vec::new(),
+        legend: SeriesLabelPosition::UpperRight,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
+/// Mean score per target velocity over seeds, with the seeds' min–max band.
+pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> PlotResult {
+    let chart = LineChart {
+        title,
+        x_desc: "target velocity",
+        y_desc: "score after adaptation",
+        lines: vec![
+            Line { label: "mean before adaptation".into(), color: GREY, points: band.iter().map(|b| (b.task_x, b.pre)).collect() },
+            Line { label: "mean after adaptation".into(), color: BLUE, points: band.iter().map(|b| (b.task_x, b.post)).collect() },
+        ],
+        shade_x: Some((0.0, top)),
+        band: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect(),
+        legend: SeriesLabelPosition::UpperRight,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }

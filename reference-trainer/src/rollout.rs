@@ -6,6 +6,7 @@ use crate::linalg::Mat;
 use crate::policy::Policy;
 use rmrl_gts_core::{Pcg32, Point};
 use std::ops::Range;
+use std::time::{Duration, Instant};
 
 /// Episodes stacked row by row: episode e's steps are rows `episodes[e]`.
 #[derive(Clone, Debug)]
@@ -14,6 +15,9 @@ pub struct Batch {
     pub actions: Mat,
     pub rewards: Vec<f64>,
     pub episodes: Vec<Range<usize>>,
+    /// Time spent in the environments' steps (physics) and in the policy.
+    pub env_time: Duration,
+    pub policy_time: Duration,
 }
 
 impl Batch {
@@ -66,16 +70,21 @@ pub fn sample(
     let mut trace: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = vec![Default::default(); episodes];
     let mut active: Vec<usize> = (0..episodes).collect();
     let mut next_obs = vec![0.0; obs_dim];
+    let (mut env_time, mut policy_time) = (Duration::ZERO, Duration::ZERO);
     for _ in 0..horizon {
         if active.is_empty() {
             break;
         }
+        let clock = Instant::now();
         let obs = Mat::from_vec(active.len(), obs_dim, active.iter().flat_map(|&e| current.row(e).to_vec()).collect());
         let fwd = policy.forward(theta, &obs);
         let actions = policy.sample(theta, &fwd.mean, rng);
+        policy_time += clock.elapsed();
         let mut still = Vec::with_capacity(active.len());
         for (k, &e) in active.iter().enumerate() {
+            let clock = Instant::now();
             let (reward, done) = envs[e].step(actions.row(k), &mut next_obs);
+            env_time += clock.elapsed();
             let (o, a, r) = &mut trace[e];
             o.extend_from_slice(obs.row(k));
             a.extend_from_slice(actions.row(k));
@@ -87,7 +96,14 @@ pub fn sample(
         }
         active = still;
     }
-    let mut batch = Batch { obs: Mat::zeros(0, obs_dim), actions: Mat::zeros(0, act_dim), rewards: Vec::new(), episodes: Vec::new() };
+    let mut batch = Batch {
+        obs: Mat::zeros(0, obs_dim),
+        actions: Mat::zeros(0, act_dim),
+        rewards: Vec::new(),
+        episodes: Vec::new(),
+        env_time,
+        policy_time,
+    };
     for (o, a, r) in trace {
         let start = batch.rewards.len();
         batch.obs.data.extend(o);

@@ -106,6 +106,34 @@ impl Default for RunConfig {
 }
 
 impl RunConfig {
+    /// SPEC §7's defaults for a benchmark: 20 tasks in [−0.5, 0.5]² for navigation,
+    /// 40 tasks with v ∈ [0, 3] for the velocity tasks.
+    pub fn for_env(env: EnvKind) -> Self {
+        match env {
+            EnvKind::Navigation => RunConfig::default(),
+            _ => RunConfig { env, tasks: 40, half_width: 3.0, ..RunConfig::default() },
+        }
+    }
+
+    /// Parses a TOML config; fields it leaves out take `for_env` of its `env`.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        let file: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+        let env: EnvKind = match file.get("env") {
+            Some(v) => v.clone().try_into().map_err(|e: toml::de::Error| e.to_string())?,
+            None => EnvKind::Navigation,
+        };
+        let mut merged = toml::Table::try_from(RunConfig::for_env(env)).map_err(|e| e.to_string())?;
+        for (key, value) in file {
+            match (merged.get_mut(&key), value) {
+                (Some(toml::Value::Table(base)), toml::Value::Table(over)) => base.extend(over),
+                (_, value) => {
+                    merged.insert(key, value);
+                }
+            }
+        }
+        merged.try_into().map_err(|e: toml::de::Error| e.to_string())
+    }
+
     /// The curriculum engine's configuration for this run.
     pub fn engine_config(&self) -> Config {
         Config {
@@ -119,5 +147,23 @@ impl RunConfig {
             seed: self.seed,
             ..self.env.engine_config(self.half_width)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_config_file_overrides_the_defaults_of_its_environment() {
+        let c = RunConfig::from_toml("env = \"halfcheetah-vel\"\nseed = 4\n[hyper]\nmax_kl = 0.02\n").unwrap();
+        assert_eq!((c.env, c.tasks, c.half_width, c.seed), (EnvKind::HalfcheetahVel, 40, 3.0, 4));
+        assert_eq!((c.hyper.max_kl, c.hyper.fast_lr), (0.02, 0.1));
+        let nav = RunConfig::from_toml("epochs = 7").unwrap();
+        assert_eq!((nav.env, nav.tasks, nav.epochs), (EnvKind::Navigation, 20, 7));
+        assert!(RunConfig::from_toml("colour = 1").is_err(), "unknown fields are refused");
+        // A written config reads back to itself.
+        let text = toml::to_string_pretty(&c).unwrap();
+        assert_eq!(RunConfig::from_toml(&text).unwrap(), c);
     }
 }

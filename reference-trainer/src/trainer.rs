@@ -33,7 +33,9 @@ pub struct EpochRecord {
     pub accepted: bool,
     pub step_fraction: f64,
     pub kl: f64,
+    /// Sampling wall time, and its physics (environment steps) part.
     pub sampling_s: f64,
+    pub physics_s: f64,
     pub inner_s: f64,
     pub meta_gradient_s: f64,
     pub cg_s: f64,
@@ -57,6 +59,7 @@ pub fn policy_for(config: &RunConfig) -> Policy {
 
 impl State {
     pub fn new(config: RunConfig) -> Result<(State, Engine), String> {
+        config.env.check_available()?;
         let engine = Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?;
         let theta = policy_for(&config).init(&mut stream(config.seed, 0, 0, Phase::Init));
         let snapshot = snapshot_hex(&engine);
@@ -79,8 +82,15 @@ pub fn snapshot_hex(engine: &Engine) -> String {
     bytes[..n].iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// Per-task work times: sampling, its physics part, and the inner step.
+struct TaskTimes {
+    sampling: Duration,
+    physics: Duration,
+    inner: Duration,
+}
+
 /// Samples, adapts and re-samples one task: its meta-step share and its record.
-fn task_step(config: &RunConfig, policy: &Policy, theta: &[f64], epoch: u32, index: usize, task: Point) -> (TaskStep, TaskRecord, Duration, Duration) {
+fn task_step(config: &RunConfig, policy: &Policy, theta: &[f64], epoch: u32, index: usize, task: Point) -> (TaskStep, TaskRecord, TaskTimes) {
     let h = &config.hyper;
     let (kind, episodes, horizon) = (config.env, config.episodes, config.horizon);
     let clock = Instant::now();
@@ -93,7 +103,8 @@ fn task_step(config: &RunConfig, policy: &Policy, theta: &[f64], epoch: u32, ind
     let valid = sample(kind, policy, &inner.adapted, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Valid));
     sampling += clock.elapsed();
     let record = TaskRecord { epoch, task_x: task[0], task_y: task[1], pre: inner.train.mean_return(), post: valid.mean_return() };
-    (TaskStep::new(policy, inner, valid, h), record, sampling, inner_time)
+    let times = TaskTimes { sampling, physics: inner.train.env_time + valid.env_time, inner: inner_time };
+    (TaskStep::new(policy, inner, valid, h), record, times)
 }
 
 /// Runs one epoch: engine tasks → adaptation → engine record → TRPO step.
@@ -107,12 +118,13 @@ pub fn run_epoch(state: &mut State, engine: &mut Engine) -> Result<(Vec<TaskReco
         tasks.par_iter().enumerate().map(|(i, &task)| task_step(&config, &policy, &state.theta, epoch, i, task)).collect();
     let parallel_wall = clock.elapsed().as_secs_f64();
     let (mut steps, mut records) = (Vec::new(), Vec::new());
-    let (mut sampling, mut inner) = (Duration::ZERO, Duration::ZERO);
-    for (step, record, s, i) in results {
+    let (mut sampling, mut physics, mut inner) = (Duration::ZERO, Duration::ZERO, Duration::ZERO);
+    for (step, record, t) in results {
         steps.push(step);
         records.push(record);
-        sampling += s;
-        inner += i;
+        sampling += t.sampling;
+        physics += t.physics;
+        inner += t.inner;
     }
     let scores: Vec<f64> = records.iter().map(|r| r.post).collect();
     engine.record(epoch, &tasks, &scores).map_err(|e| format!("record({epoch}): {e}"))?;
@@ -130,6 +142,7 @@ pub fn run_epoch(state: &mut State, engine: &mut Engine) -> Result<(Vec<TaskReco
         step_fraction: report.step_fraction,
         kl: report.kl,
         sampling_s: parallel_wall * sampling_share,
+        physics_s: parallel_wall * sampling_share * physics.as_secs_f64() / sampling.as_secs_f64().max(1e-12),
         inner_s: parallel_wall * (1.0 - sampling_share),
         meta_gradient_s: report.meta_gradient_time.as_secs_f64(),
         cg_s: report.cg_time.as_secs_f64(),

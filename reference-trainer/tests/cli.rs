@@ -1,7 +1,7 @@
 //! The command line end to end on a tiny run: train, resume, eval, and the
 //! files and figures each writes.
 
-use rmrl_gts_trainer::cli::{EvalArgs, RunFiles, TrainArgs, eval, train};
+use rmrl_gts_trainer::cli::{AggregateArgs, EvalArgs, RunFiles, TrainArgs, aggregate, eval, train};
 use std::path::PathBuf;
 
 fn tiny(out: PathBuf) -> TrainArgs {
@@ -42,5 +42,16 @@ fn train_resume_and_eval_write_their_results() {
     for ext in ["png", "svg"] {
         assert!(files.heatmap.with_extension(ext).metadata().unwrap().len() > 1000);
     }
+
+    // A second seed, then SPEC §8's aggregate: mean per task over seeds, then the metric.
+    let other = dir.join("seed1");
+    train(&TrainArgs { seed: Some(1), ..tiny(other.clone()) }).unwrap();
+    let other_records = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: 1, stride: 25 }).unwrap();
+    let out = dir.join("aggregate");
+    aggregate(&AggregateArgs { runs: vec![dir.clone(), other], out: out.clone() }).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let mean = |r: &[rmrl_gts_trainer::eval::EvalRecord]| r.iter().map(|r| r.post).sum::<f64>() / r.len() as f64;
+    let expected = 0.5 * (mean(&records) + mean(&other_records));
+    assert!((summary["mean_post"].as_f64().unwrap() - expected).abs() < 1e-9);
     std::fs::remove_dir_all(&dir).unwrap();
 }

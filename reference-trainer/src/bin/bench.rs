@@ -1,9 +1,13 @@
-//! Seconds per meta-iteration at SPEC §7's full default 2D-navigation config
-//! (20 tasks × 20 episodes × 100 steps), split into sampling, inner step,
-//! meta-gradient, CG and line search. Medians over the measured epochs.
+//! Seconds per meta-iteration at SPEC §7's full default config, split into its
+//! parts (medians over the measured epochs; the first epoch only warms up).
+//! For the MuJoCo benchmarks it first measures env steps per second on one core
+//! against a bare mj_step loop on the same model, in the same run.
 //!
-//! Run: cargo run --release -p rmrl-gts-trainer --bin rmrl-gts-bench [-- EPOCHS]
+//! Run: cargo run --release -p rmrl-gts-trainer [--features mujoco] --bin rmrl-gts-bench -- [ENV] [EPOCHS]
+//! ENV: navigation (default), halfcheetah-vel, ant-vel.
 
+use clap::ValueEnum;
+use rmrl_gts_trainer::env::EnvKind;
 use rmrl_gts_trainer::run::RunConfig;
 use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
 
@@ -12,37 +16,87 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+#[cfg(feature = "mujoco")]
+fn physics_throughput(kind: EnvKind) {
+    use rmrl_gts_core::Pcg32;
+    use rmrl_gts_trainer::env::Env;
+    use rmrl_gts_trainer::env::velocity::{FRAME_SKIP, Robot, Velocity};
+    use std::time::Instant;
+    let robot = if kind == EnvKind::AntVel { Robot::Ant } else { Robot::HalfCheetah };
+    let steps = if robot == Robot::Ant { 4_000 } else { 20_000 };
+    let mut rng = Pcg32::new(1, 1);
+    let mut obs = vec![0.0; robot.obs_dim()];
+    let actions: Vec<Vec<f64>> = (0..steps).map(|_| (0..robot.act_dim()).map(|_| 20.0 * rng.next_unit() - 10.0).collect()).collect();
+    // Env loop: 5 mj_steps + mj_rnePostConstraint + observation + reward, resets on done.
+    let mut env = Velocity::new(robot, 1.0).unwrap();
+    env.reset(&mut rng, &mut obs);
+    let clock = Instant::now();
+    for a in &actions {
+        if env.step(a, &mut obs).1 {
+            env.reset(&mut rng, &mut obs);
+        }
+    }
+    let env_rate = steps as f64 / clock.elapsed().as_secs_f64();
+    // Bare physics: the same number of mj_steps with the same controls.
+    let mut data = mujoco_rs::prelude::MjData::new(robot.model().unwrap());
+    let clock = Instant::now();
+    for a in &actions {
+        for (c, x) in data.ctrl_mut().iter_mut().zip(a) {
+            *c = x / 10.0;
+        }
+        for _ in 0..FRAME_SKIP {
+            data.step();
+        }
+    }
+    let bare_rate = (steps * FRAME_SKIP) as f64 / clock.elapsed().as_secs_f64();
+    println!("{} physics, one core:", kind.label());
+    println!("  bare mj_step          {bare_rate:>10.0} steps/s  ({:.0} env-step equivalents/s)", bare_rate / FRAME_SKIP as f64);
+    println!("  env step (5 mj_step)  {env_rate:>10.0} steps/s  -> {:.3}x the bare physics time (target <= 1.25)", bare_rate / FRAME_SKIP as f64 / env_rate);
+}
+
 fn main() {
-    let epochs: u32 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(5);
-    let config = RunConfig::default();
-    let (mut state, mut engine) = State::new(config.clone()).expect("default config is valid");
+    let mut args = std::env::args().skip(1);
+    let kind = args.next().map_or(EnvKind::Navigation, |a| EnvKind::from_str(&a, true).expect("ENV: navigation, halfcheetah-vel or ant-vel"));
+    let epochs: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(if kind.is_mujoco() { 2 } else { 5 }).max(1);
+    #[cfg(feature = "mujoco")]
+    if kind.is_mujoco() {
+        physics_throughput(kind);
+    }
+    let config = RunConfig::for_env(kind);
+    let (mut state, mut engine) = State::new(config.clone()).unwrap_or_else(|e| panic!("{e}"));
     let mut records: Vec<EpochRecord> = Vec::new();
-    // Epoch 0 warms caches and the thread pool; it is not measured.
     for _ in 0..=epochs {
-        let (_, r) = run_epoch(&mut state, &mut engine).expect("epoch");
-        records.push(r);
+        records.push(run_epoch(&mut state, &mut engine).expect("epoch").1);
     }
     let measured = &records[1..];
     let part = |f: fn(&EpochRecord) -> f64| median(measured.iter().map(f).collect());
-    let parts = [
-        ("sampling", part(|r| r.sampling_s)),
-        ("inner step", part(|r| r.inner_s)),
-        ("meta-gradient", part(|r| r.meta_gradient_s)),
-        ("conjugate gradient", part(|r| r.cg_s)),
-        ("line search", part(|r| r.line_search_s)),
-    ];
     let total = part(|r| r.sampling_s + r.inner_s + r.meta_gradient_s + r.cg_s + r.line_search_s);
     println!(
-        "2D navigation, {} tasks x {} episodes x {} steps, {} threads, median of {} epochs:",
+        "{}, {} tasks x {} episodes x {} steps, {} threads, median of {} epochs:",
+        kind.label(),
         config.tasks,
         config.episodes,
         config.horizon,
         rayon::current_num_threads(),
         measured.len()
     );
-    for (name, s) in parts {
+    let rows = [
+        ("sampling", part(|r| r.sampling_s)),
+        ("  of which physics", part(|r| r.physics_s)),
+        ("  of which policy", part(|r| r.sampling_s - r.physics_s)),
+        ("inner step", part(|r| r.inner_s)),
+        ("meta-gradient", part(|r| r.meta_gradient_s)),
+        ("conjugate gradient", part(|r| r.cg_s)),
+        ("line search", part(|r| r.line_search_s)),
+    ];
+    for (name, s) in rows {
         println!("  {name:<20} {s:>8.3} s");
     }
     println!("  {:<20} {total:>8.3} s per meta-iteration", "total");
-    println!("  pytorch-maml-rl, same config, this machine kind: 8.1 s  ->  {:.1}x", 8.1 / total);
+    if kind.is_mujoco() {
+        let physics = part(|r| r.physics_s);
+        println!("  total / physics      {:>8.2}x (target <= 1.5)", total / physics);
+    } else {
+        println!("  pytorch-maml-rl, same config, this machine kind: 8.1 s  ->  {:.1}x", 8.1 / total);
+    }
 }
