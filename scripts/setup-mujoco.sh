@@ -17,7 +17,7 @@ stamp="$dest/.installed-$version"
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-pip() { python3 -m pip --disable-pip-version-check --root-user-action=ignore -q "$@"; }
+pip() { python3 -m pip --disable-pip-version-check -q "$@"; }
 pip download --no-deps --only-binary=:all: --platform manylinux_2_28_x86_64 \
   --python-version 3.11 --implementation cp "mujoco==$version" -d "$work"
 pip download --no-deps --only-binary=:all: "gymnasium==$gymnasium" -d "$work"
@@ -51,6 +51,6 @@ with zipfile.ZipFile(glob.glob(f"{work}/gymnasium-{gym}-*.whl")[0]) as z:
             shutil.copyfileobj(src, out)
 PY
 ln -sf "libmujoco.so.$version" "$dest/lib/libmujoco.so"
-pip install --no-compile --target "$dest/python" "$work"/mujoco-$version-*.whl
+pip install --root-user-action=ignore --no-compile --target "$dest/python" "$work"/mujoco-$version-*.whl
 touch "$stamp"
 echo "setup-mujoco: MuJoCo $version in $dest"

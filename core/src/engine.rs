@@ -212,25 +212,30 @@ impl Engine {
             return;
         }
         let classes = self.classes();
-        let mut pools = [Pool::WHOLE_BOX; MAX_TASKS];
-        self.assign_pools(&classes, &mut pools[..n]);
+        // heapless Vecs: only the n slots in use are written, nothing is zeroed.
+        let mut pools: Vec<Pool, MAX_TASKS> = Vec::new();
+        let _ = pools.resize(n, Pool::WHOLE_BOX);
+        self.assign_pools(&classes, &mut pools);
         // One sort of keys (pool index, unit draw, slot) groups each pool's draws in
         // increasing order, so a single sweep per pool places all of them.
         let mut distinct: Vec<Pool, 8> = Vec::new();
-        let mut keys = [0u64; MAX_TASKS];
-        for (slot, key) in keys[..n].iter_mut().enumerate() {
-            let pool = pools[slot];
-            let index = distinct.iter().position(|&p| p == pool).unwrap_or_else(|| {
-                // At most four distinct pools exist (RmrlGts: easy ×2, middle sides ×2).
-                let _ = distinct.push(pool);
-                distinct.len() - 1
-            });
-            *key = (index as u64) << 61 | self.rng.next_bits53() << 8 | slot as u64;
+        let mut keys: Vec<u64, MAX_TASKS> = Vec::new();
+        let mut index = 0;
+        for (slot, &pool) in pools.iter().enumerate() {
+            // Equal pools mostly come in runs: look the pool up only when it changes.
+            if distinct.get(index) != Some(&pool) {
+                index = distinct.iter().position(|&p| p == pool).unwrap_or_else(|| {
+                    // At most four distinct pools exist (RmrlGts: easy ×2, middle sides ×2).
+                    let _ = distinct.push(pool);
+                    distinct.len() - 1
+                });
+            }
+            let _ = keys.push((index as u64) << 61 | self.rng.next_bits53() << 8 | slot as u64);
         }
-        keys[..n].sort_unstable();
+        keys.sort_unstable();
         let weightings = self.weightings_and_masses(&distinct, &classes);
         let mut bins = [0u16; MAX_TASKS];
-        for run in keys[..n].chunk_by(|a, b| a >> 61 == b >> 61) {
+        for run in keys.chunk_by(|a, b| a >> 61 == b >> 61) {
             let index = (run[0] >> 61) as usize;
             self.choose_bins(distinct[index], weightings[index], &classes, run, &mut bins);
         }
