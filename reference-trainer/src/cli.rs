@@ -29,6 +29,15 @@ pub enum Command {
     Compare(CompareArgs),
     /// Average several evaluated runs (seeds) per task, then the paper's table metrics (SPEC §8).
     Aggregate(AggregateArgs),
+    /// Redraw a run's training figures (learning curve, training samples) from its CSVs.
+    Plot(PlotArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// The run folder written by `train`.
+    #[arg(long)]
+    pub run: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -163,6 +172,7 @@ pub struct RunFiles {
     pub summary: PathBuf,
     pub heatmap: PathBuf,
     pub scores: PathBuf,
+    pub samples: PathBuf,
 }
 
 impl RunFiles {
@@ -177,6 +187,7 @@ impl RunFiles {
             summary: dir.join("summary.json"),
             heatmap: dir.join("heatmap"),
             scores: dir.join("scores"),
+            samples: dir.join("training_samples"),
         }
     }
 }
@@ -233,10 +244,22 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
         }
     }
     bar.finish();
-    let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?;
-    let title = format!("{}, {}, seed {}", state.config.env.label(), state.config.strategy.label(), state.config.seed);
-    plots::learning_curve(&epochs, &title, &files.curve)?;
+    training_figures(&files, &state.config)?;
     Ok(state)
+}
+
+/// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.
+fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
+    let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
+    plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve)?;
+    let two_d = config.env == EnvKind::Navigation;
+    plots::training_samples(&read_csv::<TaskRecord>(&files.training)?, two_d, &format!("Training tasks: {title}"), &files.samples)
+}
+
+/// Redraws a run's training figures.
+pub fn plot(args: &PlotArgs) -> CliResult<()> {
+    let files = RunFiles::new(&args.run);
+    training_figures(&files, &load_state(&files)?.config)
 }
 
 /// Evaluates a run's final policy; returns the records.
@@ -327,6 +350,10 @@ pub fn run(cli: Cli) -> CliResult<()> {
         Command::Aggregate(args) => {
             aggregate(&args)?;
             println!("aggregate of {} runs in {}", args.runs.len(), args.out.display());
+        }
+        Command::Plot(args) => {
+            plot(&args)?;
+            println!("figures redrawn in {}", args.run.display());
         }
     }
     Ok(())

@@ -2,7 +2,7 @@
 //! each as PNG and SVG.
 
 use crate::eval::{EvalRecord, SeedBand};
-use crate::trainer::EpochRecord;
+use crate::trainer::{EpochRecord, TaskRecord};
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 use plotters::style::{FontStyle, register_font};
@@ -224,4 +224,51 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
         legend: SeriesLabelPosition::UpperRight,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
+/// Every training task of a run: epoch against the task's coordinate (its
+/// difficulty max(|x|, |y|) for 2D tasks), coloured by the post-adaptation
+/// score (the paper's Fig. 5).
+pub fn training_samples(records: &[TaskRecord], two_dimensional: bool, title: &str, stem: &Path) -> PlotResult {
+    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, records: &[TaskRecord], two_d: bool, title: &str) -> PlotResult
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(err)?;
+        let (main, bar) = area.split_horizontally(780);
+        let y_of = |r: &TaskRecord| if two_d { r.task_x.abs().max(r.task_y.abs()) } else { r.task_x };
+        let (lo, hi) = records.iter().map(|r| r.post).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        let y_max = records.iter().map(y_of).fold(0.0, f64::max);
+        let last = records.iter().map(|r| r.epoch).max().unwrap_or(0) + 1;
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..f64::from(last), 0.0..y_max * 1.02)
+            .map_err(err)?;
+        let y_desc = if two_d { "task difficulty max(|x|, |y|)" } else { "target velocity" };
+        chart.configure_mesh().x_desc("epoch").y_desc(y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
+        chart
+            .draw_series(records.iter().map(|r| Circle::new((f64::from(r.epoch), y_of(r)), 3, ViridisRGB::get_color_normalized(r.post, lo, hi).filled())))
+            .map_err(err)?;
+        let mut legend = ChartBuilder::on(&bar)
+            .margin_top(52)
+            .margin_bottom(48)
+            .margin_right(60)
+            .y_label_area_size(0)
+            .right_y_label_area_size(56)
+            .build_cartesian_2d(0.0..1.0, lo..hi.max(lo + 1e-9))
+            .map_err(err)?;
+        legend.configure_mesh().disable_mesh().disable_x_axis().y_desc("score after adaptation").label_style(("sans-serif", 13)).draw().map_err(err)?;
+        let span = (hi - lo).max(1e-9);
+        legend
+            .draw_series((0..100).map(|k| {
+                let (a, b) = (lo + span * k as f64 / 100.0, lo + span * (k + 1) as f64 / 100.0);
+                Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB::get_color_normalized(a, lo, hi).filled())
+            }))
+            .map_err(err)?;
+        area.present().map_err(err)
+    }
+    render!(stem, (940, 520), |a| draw(a, records, two_dimensional, title))
 }

@@ -32,6 +32,7 @@ fn train_resume_and_eval_write_their_results() {
     assert_eq!(training.lines().count(), 1 + 4 * 4, "header and one row per task and epoch");
     for ext in ["png", "svg"] {
         assert!(files.curve.with_extension(ext).metadata().unwrap().len() > 1000);
+        assert!(files.samples.with_extension(ext).metadata().unwrap().len() > 1000);
     }
 
     let records = eval(&EvalArgs { run: dir.clone(), episodes: Some(2), seed: 1, stride: 25 }).unwrap();
