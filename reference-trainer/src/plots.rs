@@ -42,7 +42,6 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
         area.fill(&WHITE).map_err(err)?;
         let (main, bar) = area.split_horizontally(560);
         let (lo, hi) = records.iter().map(|r| r.post).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let span = (hi - lo).max(1e-9);
         let cell = 0.125;
         let mut chart = ChartBuilder::on(&main)
             .caption(title, ("sans-serif", 20))
@@ -60,26 +59,35 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
             .map_err(err)?;
         let box_corners = [(-half_width, -half_width), (half_width, -half_width), (half_width, half_width), (-half_width, half_width), (-half_width, -half_width)];
         chart.draw_series(std::iter::once(PathElement::new(box_corners.to_vec(), RGBColor(0, 200, 0).stroke_width(3)))).map_err(err)?;
-        let mut legend = ChartBuilder::on(&bar)
-            .margin_top(52)
-            .margin_bottom(48)
-            .margin_right(60)
-            .y_label_area_size(0)
-            .right_y_label_area_size(56)
-            .build_cartesian_2d(0.0..1.0, lo..hi)
-            .map_err(err)?;
-        legend.configure_mesh().disable_mesh().disable_x_axis().y_desc("score after adaptation").label_style(("sans-serif", 13)).draw().map_err(err)?;
-        legend
-            .draw_series((0..100).map(|k| {
-                let (a, b) = (lo + span * k as f64 / 100.0, lo + span * (k + 1) as f64 / 100.0);
-                Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB::get_color_normalized(a, lo, hi).filled())
-            }))
-            .map_err(err)?;
+        colour_bar(&bar, lo, hi, "score after adaptation")?;
         area.present().map_err(err)
     }
     render!(stem, (720, 600), |a| draw(a, records, half_width, title))
 }
 
+
+/// A vertical viridis colour bar for values in [lo, hi].
+fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, lo: f64, hi: f64, label: &str) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let span = (hi - lo).max(1e-9);
+    let mut bar = ChartBuilder::on(area)
+        .margin_top(52)
+        .margin_bottom(48)
+        .margin_right(60)
+        .y_label_area_size(0)
+        .right_y_label_area_size(56)
+        .build_cartesian_2d(0.0..1.0, lo..lo + span)
+        .map_err(err)?;
+    bar.configure_mesh().disable_mesh().disable_x_axis().y_desc(label).label_style(("sans-serif", 13)).draw().map_err(err)?;
+    bar.draw_series((0..100).map(|k| {
+        let (a, b) = (lo + span * k as f64 / 100.0, lo + span * (k + 1) as f64 / 100.0);
+        Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB::get_color_normalized(a, lo, hi).filled())
+    }))
+    .map_err(err)?;
+    Ok(())
+}
 
 /// One labelled line of a chart.
 struct Line {
@@ -252,22 +260,7 @@ pub fn training_samples(records: &[TaskRecord], two_dimensional: bool, title: &s
         chart
             .draw_series(records.iter().map(|r| Circle::new((f64::from(r.epoch), y_of(r)), 3, ViridisRGB::get_color_normalized(r.post, lo, hi).filled())))
             .map_err(err)?;
-        let mut legend = ChartBuilder::on(&bar)
-            .margin_top(52)
-            .margin_bottom(48)
-            .margin_right(60)
-            .y_label_area_size(0)
-            .right_y_label_area_size(56)
-            .build_cartesian_2d(0.0..1.0, lo..hi.max(lo + 1e-9))
-            .map_err(err)?;
-        legend.configure_mesh().disable_mesh().disable_x_axis().y_desc("score after adaptation").label_style(("sans-serif", 13)).draw().map_err(err)?;
-        let span = (hi - lo).max(1e-9);
-        legend
-            .draw_series((0..100).map(|k| {
-                let (a, b) = (lo + span * k as f64 / 100.0, lo + span * (k + 1) as f64 / 100.0);
-                Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB::get_color_normalized(a, lo, hi).filled())
-            }))
-            .map_err(err)?;
+        colour_bar(&bar, lo, hi, "score after adaptation")?;
         area.present().map_err(err)
     }
     render!(stem, (940, 520), |a| draw(a, records, two_dimensional, title))
