@@ -14,6 +14,12 @@ pub struct Space {
 }
 
 impl Space {
+    /// The binned box of a config, once the config is valid.
+    pub fn of(config: &Config) -> Result<Self, crate::Error> {
+        config.validate()?;
+        Ok(Space::new(config))
+    }
+
     /// Assumes a validated config.
     pub(crate) fn new(config: &Config) -> Self {
         Space {

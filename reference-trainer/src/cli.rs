@@ -6,6 +6,7 @@ use crate::plots;
 use crate::run::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
+use rmrl_gts_core::Space;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -252,8 +253,8 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
 fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
     let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
     plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve)?;
-    let two_d = config.env == EnvKind::Navigation;
-    plots::training_samples(&read_csv::<TaskRecord>(&files.training)?, two_d, &format!("Training tasks: {title}"), &files.samples)
+    let space = Space::of(&config.engine_config()).map_err(|e| format!("engine config: {e}"))?;
+    plots::training_samples(&read_csv::<TaskRecord>(&files.training)?, &space, &format!("Training tasks: {title}"), &files.samples)
 }
 
 /// Redraws a run's training figures.

@@ -4,6 +4,7 @@
 use crate::eval::{EvalRecord, SeedBand};
 use crate::trainer::{EpochRecord, TaskRecord};
 use plotters::prelude::*;
+use rmrl_gts_core::Space;
 use plotters::style::colors::colormaps::ViridisRGB;
 use plotters::style::{FontStyle, register_font};
 use std::path::Path;
@@ -33,6 +34,11 @@ macro_rules! render {
     }};
 }
 
+/// The smallest and largest of some values.
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+}
+
 /// Post-adaptation score over the 2D test grid, training box outlined (Fig. 9).
 pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, stem: &Path) -> PlotResult {
     fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, records: &[EvalRecord], half_width: f64, title: &str) -> PlotResult
@@ -41,7 +47,7 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
     {
         area.fill(&WHITE).map_err(err)?;
         let (main, bar) = area.split_horizontally(560);
-        let (lo, hi) = records.iter().map(|r| r.post).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        let (lo, hi) = range(records.iter().map(|r| r.post));
         let cell = 0.125;
         let mut chart = ChartBuilder::on(&main)
             .caption(title, ("sans-serif", 20))
@@ -118,8 +124,8 @@ where
     area.fill(&WHITE).map_err(err)?;
     let band = c.band.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
     let points = || c.lines.iter().flat_map(|l| l.points.iter().copied()).chain(band.clone());
-    let (x_lo, x_hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| (a.min(x), b.max(x)));
-    let (lo, hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, y)| (a.min(y), b.max(y)));
+    let (x_lo, x_hi) = range(points().map(|(x, _)| x));
+    let (lo, hi) = range(points().map(|(_, y)| y));
     let pad = 0.05 * (hi - lo).max(1.0);
     let (y_lo, y_hi) = (lo - pad, hi + pad);
     let mut chart = ChartBuilder::on(&area)
@@ -234,18 +240,18 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
 
-/// Every training task of a run: epoch against the task's coordinate (its
-/// difficulty max(|x|, |y|) for 2D tasks), coloured by the post-adaptation
-/// score (the paper's Fig. 5).
-pub fn training_samples(records: &[TaskRecord], two_dimensional: bool, title: &str, stem: &Path) -> PlotResult {
-    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, records: &[TaskRecord], two_d: bool, title: &str) -> PlotResult
+/// Every training task of a run: epoch against the task's difficulty in the
+/// engine's space (the velocity itself, or max(|x|, |y|) for 2D tasks),
+/// coloured by the post-adaptation score (the paper's Fig. 5).
+pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem: &Path) -> PlotResult {
+    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, records: &[TaskRecord], space: &Space, title: &str) -> PlotResult
     where
         DB::ErrorType: 'static,
     {
         area.fill(&WHITE).map_err(err)?;
         let (main, bar) = area.split_horizontally(780);
-        let y_of = |r: &TaskRecord| if two_d { r.task_x.abs().max(r.task_y.abs()) } else { r.task_x };
-        let (lo, hi) = records.iter().map(|r| r.post).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        let y_of = |r: &TaskRecord| space.difficulty([r.task_x, r.task_y]);
+        let (lo, hi) = range(records.iter().map(|r| r.post));
         let y_max = records.iter().map(y_of).fold(0.0, f64::max);
         let last = records.iter().map(|r| r.epoch).max().unwrap_or(0) + 1;
         let mut chart = ChartBuilder::on(&main)
@@ -255,7 +261,7 @@ pub fn training_samples(records: &[TaskRecord], two_dimensional: bool, title: &s
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..f64::from(last), 0.0..y_max * 1.02)
             .map_err(err)?;
-        let y_desc = if two_d { "task difficulty max(|x|, |y|)" } else { "target velocity" };
+        let y_desc = if space.dim() == 2 { "task difficulty max(|x|, |y|)" } else { "target velocity" };
         chart.configure_mesh().x_desc("epoch").y_desc(y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
         chart
             .draw_series(records.iter().map(|r| Circle::new((f64::from(r.epoch), y_of(r)), 3, ViridisRGB::get_color_normalized(r.post, lo, hi).filled())))
@@ -263,5 +269,5 @@ pub fn training_samples(records: &[TaskRecord], two_dimensional: bool, title: &s
         colour_bar(&bar, lo, hi, "score after adaptation")?;
         area.present().map_err(err)
     }
-    render!(stem, (940, 520), |a| draw(a, records, two_dimensional, title))
+    render!(stem, (940, 520), |a| draw(a, records, space, title))
 }
