@@ -1,10 +1,11 @@
 //! The linear feature baseline, GAE and advantage normalisation (SPEC §7).
 
+use crate::linalg::Float;
 use crate::rollout::Batch;
 use nalgebra::{DMatrix, DVector};
 
 /// Discounted return-to-go of every row.
-pub fn discounted_returns(batch: &Batch, gamma: f64) -> Vec<f64> {
+pub fn discounted_returns<F: Float>(batch: &Batch<F>, gamma: f64) -> Vec<f64> {
     let mut g = vec![0.0; batch.rewards.len()];
     for e in &batch.episodes {
         let mut acc = 0.0;
@@ -17,15 +18,15 @@ pub fn discounted_returns(batch: &Batch, gamma: f64) -> Vec<f64> {
 }
 
 /// Features [s, s², t/100, (t/100)², (t/100)³, 1] of every row.
-fn features(batch: &Batch) -> DMatrix<f64> {
+fn features<F: Float>(batch: &Batch<F>) -> DMatrix<f64> {
     let d = batch.obs.cols;
     let steps = batch.time_steps();
     DMatrix::from_fn(batch.rewards.len(), 2 * d + 4, |i, j| {
         let s = batch.obs.row(i);
         let t = steps[i] as f64 / 100.0;
         match j {
-            j if j < d => s[j],
-            j if j < 2 * d => s[j - d] * s[j - d],
+            j if j < d => s[j].wide(),
+            j if j < 2 * d => s[j - d].wide() * s[j - d].wide(),
             j if j == 2 * d => t,
             j if j == 2 * d + 1 => t * t,
             j if j == 2 * d + 2 => t * t * t,
@@ -36,7 +37,7 @@ fn features(batch: &Batch) -> DMatrix<f64> {
 
 /// The baseline's value of every row: ridge least squares of the returns on
 /// the features, reg 1e-5 raised ×10 up to 5 times if the solve fails.
-pub fn baseline_values(batch: &Batch, returns: &[f64]) -> Vec<f64> {
+pub fn baseline_values<F: Float>(batch: &Batch<F>, returns: &[f64]) -> Vec<f64> {
     let x = features(batch);
     let y = DVector::from_column_slice(returns);
     let xtx = x.transpose() * &x;
@@ -57,7 +58,7 @@ pub fn baseline_values(batch: &Batch, returns: &[f64]) -> Vec<f64> {
 
 /// GAE(γ, λ) against `values` (the value after an episode's last step is 0),
 /// then normalised with the batch mean M: (A − M[A]) / (√M[(A − M[A])²] + 1e-8).
-pub fn advantages(batch: &Batch, values: &[f64], gamma: f64, lambda: f64) -> Vec<f64> {
+pub fn advantages<F: Float>(batch: &Batch<F>, values: &[f64], gamma: f64, lambda: f64) -> Vec<f64> {
     let mut adv = vec![0.0; batch.rewards.len()];
     for e in &batch.episodes {
         let mut gae = 0.0;
@@ -77,7 +78,7 @@ pub fn advantages(batch: &Batch, values: &[f64], gamma: f64, lambda: f64) -> Vec
 }
 
 /// Normalised GAE advantages of a batch with its own fitted baseline.
-pub fn batch_advantages(batch: &Batch, gamma: f64, lambda: f64) -> Vec<f64> {
+pub fn batch_advantages<F: Float>(batch: &Batch<F>, gamma: f64, lambda: f64) -> Vec<f64> {
     let returns = discounted_returns(batch, gamma);
     let values = baseline_values(batch, &returns);
     advantages(batch, &values, gamma, lambda)
@@ -88,7 +89,7 @@ mod tests {
     use super::*;
     use crate::linalg::Mat;
 
-    fn batch() -> Batch {
+    fn batch() -> Batch<f64> {
         // Two episodes: lengths 3 and 2, one-dimensional observations.
         Batch {
             obs: Mat::from_vec(5, 1, vec![0.0, 1.0, 2.0, 0.5, 1.5]),

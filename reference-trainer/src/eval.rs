@@ -1,6 +1,7 @@
 //! SPEC §8's evaluation: for each test task, N_samples episodes with the final
 //! meta-policy, one adaptation step, N_samples episodes with θ'.
 
+use crate::linalg::Real;
 use crate::maml::Inner;
 use crate::rollout::sample;
 use crate::run::RunConfig;
@@ -22,7 +23,7 @@ pub struct EvalRecord {
 }
 
 /// Evaluates θ on `tasks`, `episodes` episodes per phase; `seed` picks the streams.
-pub fn evaluate(config: &RunConfig, theta: &[f64], tasks: &[Point], episodes: usize, seed: u64) -> Result<Vec<EvalRecord>, String> {
+pub fn evaluate(config: &RunConfig, theta: &[Real], tasks: &[Point], episodes: usize, seed: u64) -> Result<Vec<EvalRecord>, String> {
     config.env.check_available()?;
     let policy = policy_for(config);
     let records = tasks

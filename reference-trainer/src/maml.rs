@@ -8,8 +8,8 @@
 //! Every product is an exact Hessian-vector product (see `policy`).
 
 use crate::advantage::batch_advantages;
-use crate::linalg::{axpy, dot};
-use crate::policy::{Backward, Forward, Objective, Policy};
+use crate::linalg::{Float, axpy, dot};
+use crate::policy::{Backward, FirstLayerCache, Forward, Objective, Policy, Scratch};
 use crate::rollout::Batch;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -33,128 +33,155 @@ impl Default for Hyper {
     }
 }
 
-/// A task's inner step at θ: its train episodes, their loss weights and the
-/// passes that the Hessian-vector products reuse.
-pub struct Inner {
-    pub train: Batch,
-    /// c_t = −w_t·A_t, so that Σ c_t log π = L_in.
-    coeffs: Vec<f64>,
-    forward: Forward,
-    backward: Backward,
-    /// θ' = θ − α∇L_in(θ).
-    pub adapted: Vec<f64>,
+impl Hyper {
+    /// Inner-loss HVPs per meta-update: one for the meta-gradient, two per CG iteration.
+    fn hvps_per_update(&self) -> usize {
+        1 + 2 * self.cg_iters
+    }
 }
 
-impl Inner {
-    pub fn new(policy: &Policy, theta: &[f64], train: Batch, hyper: &Hyper) -> Self {
+/// A task's inner step at θ: its train episodes, their loss weights and the
+/// passes that the Hessian-vector products reuse.
+pub struct Inner<F> {
+    pub train: Batch<F>,
+    /// c_t = −w_t·A_t, so that Σ c_t log π = L_in.
+    coeffs: Vec<F>,
+    forward: Forward<F>,
+    backward: Backward<F>,
+    cache: Option<FirstLayerCache<F>>,
+    /// θ' = θ − α∇L_in(θ).
+    pub adapted: Vec<F>,
+}
+
+impl<F: Float> Inner<F> {
+    pub fn new(policy: &Policy, theta: &[F], train: Batch<F>, hyper: &Hyper) -> Self {
         let coeffs = loss_coefficients(&train, hyper);
         let obj = Objective { obs: &train.obs, actions: &train.actions, coeffs: &coeffs };
-        let (adapted, forward, backward) = gradient_step(policy, theta, obj, hyper.fast_lr);
-        Inner { train, coeffs, forward, backward, adapted }
+        let forward = policy.forward(theta, obj.obs);
+        let (grad, backward) = policy.gradient_with_passes(theta, obj, &forward);
+        let adapted = step(theta, &grad, hyper.fast_lr);
+        Inner { train, coeffs, forward, backward, cache: None, adapted }
     }
 
-    fn objective(&self) -> Objective<'_> {
+    fn objective(&self) -> Objective<'_, F> {
         Objective { obs: &self.train.obs, actions: &self.train.actions, coeffs: &self.coeffs }
     }
 
-    /// J v = v − α H v.
-    fn jacobian_product(&self, policy: &Policy, theta: &[f64], v: &[f64], alpha: f64) -> Vec<f64> {
-        let mut out = v.to_vec();
-        axpy(-alpha, &policy.hvp(theta, self.objective(), &self.forward, &self.backward, v), &mut out);
-        out
+    /// out ← J v = v − α H v.
+    fn jacobian_product(&self, policy: &Policy, theta: &[F], v: &[F], alpha: f64, s: &mut Scratch<F>, out: &mut [F]) {
+        policy.hvp(theta, self.objective(), &self.forward, &self.backward, self.cache.as_ref(), v, s, out);
+        let alpha = F::of(alpha);
+        for (o, &x) in out.iter_mut().zip(v) {
+            *o = x - alpha * *o;
+        }
     }
 }
 
 /// c_t = −w_t·A_t for a batch's own normalised advantages.
-fn loss_coefficients(batch: &Batch, hyper: &Hyper) -> Vec<f64> {
+fn loss_coefficients<F: Float>(batch: &Batch<F>, hyper: &Hyper) -> Vec<F> {
     let adv = batch_advantages(batch, hyper.gamma, hyper.gae_lambda);
-    batch.weights().iter().zip(&adv).map(|(w, a)| -w * a).collect()
+    batch.weights().iter().zip(&adv).map(|(w, a)| F::of(-w * a)).collect()
 }
 
-/// θ − α∇ℓ(θ), with the passes that computed it.
-fn gradient_step(policy: &Policy, theta: &[f64], obj: Objective<'_>, alpha: f64) -> (Vec<f64>, Forward, Backward) {
-    let forward = policy.forward(theta, obj.obs);
-    let (grad, backward) = policy.gradient(theta, obj, &forward);
+/// θ − α·g.
+fn step<F: Float>(theta: &[F], grad: &[F], alpha: f64) -> Vec<F> {
     let mut stepped = theta.to_vec();
-    axpy(-alpha, &grad, &mut stepped);
-    (stepped, forward, backward)
+    axpy(F::of(-alpha), grad, &mut stepped);
+    stepped
 }
 
 /// One task's share of a meta-update, everything at θ_old.
-pub struct TaskStep {
-    pub inner: Inner,
-    pub valid: Batch,
-    valid_weights: Vec<f64>,
+pub struct TaskStep<F> {
+    pub inner: Inner<F>,
+    pub valid: Batch<F>,
+    valid_weights: Vec<F>,
     /// c_t = −w_t·A_t on the valid episodes.
-    valid_coeffs: Vec<f64>,
+    valid_coeffs: Vec<F>,
     /// π_old' = π_θ'_old on the valid episodes: the surrogate's denominator and the KL's reference.
-    valid_forward: Forward,
+    valid_forward: Forward<F>,
     valid_log_prob: Vec<f64>,
+    /// The products' batch-sized buffers, reused across the conjugate gradient.
+    scratch: Scratch<F>,
 }
 
-impl TaskStep {
-    pub fn new(policy: &Policy, inner: Inner, valid: Batch, hyper: &Hyper) -> Self {
+impl<F: Float> TaskStep<F> {
+    pub fn new(policy: &Policy, mut inner: Inner<F>, valid: Batch<F>, hyper: &Hyper) -> Self {
+        if policy.cache_pays(hyper.hvps_per_update()) {
+            inner.cache = Some(policy.first_layer_cache(&inner.train.obs, &inner.forward, &inner.backward));
+        }
         let valid_coeffs = loss_coefficients(&valid, hyper);
         let valid_forward = policy.forward(&inner.adapted, &valid.obs);
         let valid_log_prob = policy.log_prob(&inner.adapted, &valid_forward, &valid.actions);
-        TaskStep { valid_weights: valid.weights(), inner, valid, valid_coeffs, valid_forward, valid_log_prob }
+        let valid_weights = valid.weights().iter().map(|&w| F::of(w)).collect();
+        TaskStep { valid_weights, inner, valid, valid_coeffs, valid_forward, valid_log_prob, scratch: Scratch::default() }
+    }
+
+    fn valid_objective(&self) -> Objective<'_, F> {
+        Objective { obs: &self.valid.obs, actions: &self.valid.actions, coeffs: &self.valid_coeffs }
+    }
+
+    /// (I − αH)∇θ'L_out at θ_old (ratios 1).
+    fn meta_gradient_share(&mut self, policy: &Policy, theta: &[F], hyper: &Hyper) -> Vec<F> {
+        let outer = policy.gradient(&self.inner.adapted, self.valid_objective(), &self.valid_forward);
+        let mut out = vec![F::ZERO; outer.len()];
+        self.inner.jacobian_product(policy, theta, &outer, hyper.fast_lr, &mut self.scratch, &mut out);
+        out
+    }
+
+    /// J Gᵢ J v (J symmetric: Jᵀ = J).
+    fn fisher_share(&mut self, policy: &Policy, theta: &[F], hyper: &Hyper, v: &[F]) -> Vec<F> {
+        let (mut u, mut g) = (vec![F::ZERO; v.len()], vec![F::ZERO; v.len()]);
+        self.inner.jacobian_product(policy, theta, v, hyper.fast_lr, &mut self.scratch, &mut u);
+        let (adapted, obs) = (&self.inner.adapted, &self.valid.obs);
+        policy.kl_hessian_product(adapted, obs, &self.valid_forward, &self.valid_weights, &u, &mut self.scratch, &mut g);
+        self.inner.jacobian_product(policy, theta, &g, hyper.fast_lr, &mut self.scratch, &mut u);
+        u
+    }
+
+    /// L_out at θ_old: every ratio is exactly 1 there (θ' and its log-probs are
+    /// recomputed bit for bit), so the surrogate is Σ c_t and the KL is 0.
+    fn surrogate_at_old(&self) -> f64 {
+        self.valid_coeffs.iter().map(|c| c.wide()).sum()
     }
 
     /// (L_out, KL) of this task at a candidate θ, re-adapting on the train episodes.
-    fn surrogate_and_kl(&self, policy: &Policy, theta: &[f64], hyper: &Hyper) -> (f64, f64) {
-        let (adapted, _, _) = gradient_step(policy, theta, self.inner.objective(), hyper.fast_lr);
+    fn surrogate_and_kl(&self, policy: &Policy, theta: &[F], hyper: &Hyper) -> (f64, f64) {
+        let obj = self.inner.objective();
+        let adapted = step(theta, &policy.gradient(theta, obj, &policy.forward(theta, obj.obs)), hyper.fast_lr);
         let fwd = policy.forward(&adapted, &self.valid.obs);
         let lp = policy.log_prob(&adapted, &fwd, &self.valid.actions);
         // −Σ w·A·ratio = Σ c·ratio with c = −w·A.
-        let loss = self.valid_coeffs.iter().zip(lp.iter().zip(&self.valid_log_prob)).map(|(c, (l, o))| c * (l - o).exp()).sum();
+        let loss = self.valid_coeffs.iter().zip(lp.iter().zip(&self.valid_log_prob)).map(|(c, (l, o))| c.wide() * (l - o).exp()).sum();
         let kl = policy.weighted_kl(&self.inner.adapted, &self.valid_forward, &adapted, &fwd, &self.valid_weights);
         (loss, kl)
     }
 }
 
 /// Mean over tasks of a per-task vector, summed in task order (same bits for any thread count).
-fn task_mean(per_task: Vec<Vec<f64>>) -> Vec<f64> {
-    let n = per_task.len() as f64;
-    let mut sum = vec![0.0; per_task[0].len()];
+fn task_mean<F: Float>(per_task: Vec<Vec<F>>) -> Vec<F> {
+    let n = F::of(per_task.len() as f64);
+    let mut sum = vec![F::ZERO; per_task[0].len()];
     for v in &per_task {
-        axpy(1.0, v, &mut sum);
+        axpy(F::ONE, v, &mut sum);
     }
-    sum.iter_mut().for_each(|x| *x /= n);
+    sum.iter_mut().for_each(|x| *x = *x / n);
     sum
 }
 
 /// g = mean_i (I − αH_i)∇θ'L_out,i at θ_old (ratios 1).
-pub fn meta_gradient(policy: &Policy, theta: &[f64], steps: &[TaskStep], hyper: &Hyper) -> Vec<f64> {
-    task_mean(
-        steps
-            .par_iter()
-            .map(|s| {
-                let obj = Objective { obs: &s.valid.obs, actions: &s.valid.actions, coeffs: &s.valid_coeffs };
-                let (outer, _) = policy.gradient(&s.inner.adapted, obj, &s.valid_forward);
-                s.inner.jacobian_product(policy, theta, &outer, hyper.fast_lr)
-            })
-            .collect(),
-    )
+pub fn meta_gradient<F: Float>(policy: &Policy, theta: &[F], steps: &mut [TaskStep<F>], hyper: &Hyper) -> Vec<F> {
+    task_mean(steps.par_iter_mut().map(|s| s.meta_gradient_share(policy, theta, hyper)).collect())
 }
 
-/// F v = mean_i J_iᵀ G_i J_i v + damping·v (J_i symmetric: J_iᵀ = J_i).
-pub fn fisher_product(policy: &Policy, theta: &[f64], steps: &[TaskStep], hyper: &Hyper, v: &[f64]) -> Vec<f64> {
-    let mut out = task_mean(
-        steps
-            .par_iter()
-            .map(|s| {
-                let u = s.inner.jacobian_product(policy, theta, v, hyper.fast_lr);
-                let g = policy.kl_hessian_product(&s.inner.adapted, &s.valid.obs, &s.valid_forward, &s.valid_weights, &u);
-                s.inner.jacobian_product(policy, theta, &g, hyper.fast_lr)
-            })
-            .collect(),
-    );
-    axpy(hyper.cg_damping, v, &mut out);
+/// F v = mean_i J_iᵀ G_i J_i v + damping·v.
+pub fn fisher_product<F: Float>(policy: &Policy, theta: &[F], steps: &mut [TaskStep<F>], hyper: &Hyper, v: &[F]) -> Vec<F> {
+    let mut out = task_mean(steps.par_iter_mut().map(|s| s.fisher_share(policy, theta, hyper, v)).collect());
+    axpy(F::of(hyper.cg_damping), v, &mut out);
     out
 }
 
 /// Mean over tasks of (L_out, KL) at a candidate θ.
-pub fn surrogate_and_kl(policy: &Policy, theta: &[f64], steps: &[TaskStep], hyper: &Hyper) -> (f64, f64) {
+pub fn surrogate_and_kl<F: Float>(policy: &Policy, theta: &[F], steps: &[TaskStep<F>], hyper: &Hyper) -> (f64, f64) {
     let per_task: Vec<(f64, f64)> = steps.par_iter().map(|s| s.surrogate_and_kl(policy, theta, hyper)).collect();
     let n = per_task.len() as f64;
     let (loss, kl) = per_task.iter().fold((0.0, 0.0), |(a, b), (l, k)| (a + l, b + k));
@@ -162,8 +189,11 @@ pub fn surrogate_and_kl(policy: &Policy, theta: &[f64], steps: &[TaskStep], hype
 }
 
 /// Conjugate gradient for A x = b from x = 0, `iters` iterations at most.
-pub fn conjugate_gradient(apply: impl Fn(&[f64]) -> Vec<f64>, b: &[f64], iters: usize) -> Vec<f64> {
-    let mut x = vec![0.0; b.len()];
+/// Returns x and A x, the latter summed from the products CG already made
+/// (A x = Σ α_k A p_k), so the step's quadratic form costs no extra product.
+pub fn conjugate_gradient<F: Float>(mut apply: impl FnMut(&[F]) -> Vec<F>, b: &[F], iters: usize) -> (Vec<F>, Vec<F>) {
+    let mut x = vec![F::ZERO; b.len()];
+    let mut ax = vec![F::ZERO; b.len()];
     let mut r = b.to_vec();
     let mut p = b.to_vec();
     let mut rr = dot(&r, &r);
@@ -173,16 +203,17 @@ pub fn conjugate_gradient(apply: impl Fn(&[f64]) -> Vec<f64>, b: &[f64], iters: 
         }
         let ap = apply(&p);
         let alpha = rr / dot(&p, &ap);
-        axpy(alpha, &p, &mut x);
-        axpy(-alpha, &ap, &mut r);
+        axpy(F::of(alpha), &p, &mut x);
+        axpy(F::of(alpha), &ap, &mut ax);
+        axpy(F::of(-alpha), &ap, &mut r);
         let rr_next = dot(&r, &r);
-        let beta = rr_next / rr;
-        for (p, r) in p.iter_mut().zip(&r) {
+        let beta = F::of(rr_next / rr);
+        for (p, &r) in p.iter_mut().zip(&r) {
             *p = r + beta * *p;
         }
         rr = rr_next;
     }
-    x
+    (x, ax)
 }
 
 /// What one meta-update did, and where its time went.
@@ -204,26 +235,26 @@ pub struct StepReport {
 
 /// The TRPO meta-update: solve F s = g by CG, scale to the KL bound, and
 /// backtrack until the surrogate improves within the trust region.
-pub fn trpo_step(policy: &Policy, theta: &mut Vec<f64>, steps: &[TaskStep], hyper: &Hyper) -> StepReport {
+pub fn trpo_step<F: Float>(policy: &Policy, theta: &mut Vec<F>, steps: &mut [TaskStep<F>], hyper: &Hyper) -> StepReport {
     let mut report = StepReport::default();
     let clock = Instant::now();
     let grad = meta_gradient(policy, theta, steps, hyper);
     report.meta_gradient_time = clock.elapsed();
 
     let clock = Instant::now();
-    let direction = conjugate_gradient(|v| fisher_product(policy, theta, steps, hyper, v), &grad, hyper.cg_iters);
-    let shs = 0.5 * dot(&direction, &fisher_product(policy, theta, steps, hyper, &direction));
+    let (direction, f_direction) = conjugate_gradient(|v| fisher_product(policy, theta, steps, hyper, v), &grad, hyper.cg_iters);
+    let shs = 0.5 * dot(&direction, &f_direction);
     let scale = 1.0 / (shs / hyper.max_kl).sqrt();
     report.cg_time = clock.elapsed();
 
     let clock = Instant::now();
-    let (loss_before, _) = surrogate_and_kl(policy, theta, steps, hyper);
+    let loss_before = steps.iter().map(TaskStep::surrogate_at_old).sum::<f64>() / steps.len() as f64;
     report.loss_before = loss_before;
     report.loss_after = loss_before;
     let mut fraction = 1.0;
     for _ in 0..hyper.ls_steps {
         let mut candidate = theta.clone();
-        axpy(-fraction * scale, &direction, &mut candidate);
+        axpy(F::of(-fraction * scale), &direction, &mut candidate);
         let (loss, kl) = surrogate_and_kl(policy, &candidate, steps, hyper);
         if loss < loss_before && kl < hyper.max_kl && shs > 0.0 {
             *theta = candidate;
@@ -244,7 +275,7 @@ mod tests {
     use crate::linalg::Mat;
     use rmrl_gts_core::Pcg32;
 
-    fn batch(rng: &mut Pcg32, obs_dim: usize, act_dim: usize, lengths: &[usize]) -> Batch {
+    fn batch(rng: &mut Pcg32, obs_dim: usize, act_dim: usize, lengths: &[usize]) -> Batch<f64> {
         let n: usize = lengths.iter().sum();
         let mut episodes = Vec::new();
         let mut start = 0;
@@ -262,10 +293,10 @@ mod tests {
         }
     }
 
-    fn setup() -> (Policy, Vec<f64>, Vec<TaskStep>, Hyper) {
+    fn setup() -> (Policy, Vec<f64>, Vec<TaskStep<f64>>, Hyper) {
         let policy = Policy::new(2, &[6, 5], 2);
         let mut rng = Pcg32::new(17, 3);
-        let mut theta = policy.init(&mut rng);
+        let mut theta: Vec<f64> = policy.init(&mut rng);
         let n = theta.len();
         theta[n - 2] = -0.2;
         for x in theta.iter_mut() {
@@ -289,8 +320,9 @@ mod tests {
 
     #[test]
     fn meta_gradient_matches_central_differences_of_the_surrogate() {
-        let (policy, theta, steps, hyper) = setup();
-        let g = meta_gradient(&policy, &theta, &steps, &hyper);
+        let (policy, theta, mut steps, hyper) = setup();
+        assert!(steps.iter().all(|s| s.inner.cache.is_some()), "the cached HVP path is the one under test");
+        let g = meta_gradient(&policy, &theta, &mut steps, &hyper);
         let eps = 1e-6;
         let mut worst: f64 = 0.0;
         let scale = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -306,10 +338,7 @@ mod tests {
         let first_order = task_mean(
             steps
                 .iter()
-                .map(|s| {
-                    let obj = Objective { obs: &s.valid.obs, actions: &s.valid.actions, coeffs: &s.valid_coeffs };
-                    policy.gradient(&s.inner.adapted, obj, &s.valid_forward).0
-                })
+                .map(|s| policy.gradient(&s.inner.adapted, s.valid_objective(), &s.valid_forward))
                 .collect(),
         );
         let gap = g.iter().zip(&first_order).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
@@ -318,11 +347,11 @@ mod tests {
 
     #[test]
     fn fisher_product_matches_second_differences_of_the_kl_through_adaptation() {
-        let (policy, theta, steps, hyper) = setup();
+        let (policy, theta, mut steps, hyper) = setup();
         let mut rng = Pcg32::new(5, 5);
         let mut random = || (0..theta.len()).map(|_| rng.next_unit() - 0.5).collect::<Vec<f64>>();
         let (u, w) = (random(), random());
-        let fu = fisher_product(&policy, &theta, &steps, &hyper, &u);
+        let fu = fisher_product(&policy, &theta, &mut steps, &hyper, &u);
         let quadratic = |x: &[f64]| {
             let eps = 1e-4;
             let kl = |e: f64| surrogate_and_kl(&policy, &shifted(&theta, x, e), &steps, &hyper).1;
@@ -336,18 +365,31 @@ mod tests {
     }
 
     #[test]
+    fn the_surrogate_at_theta_old_is_the_sum_of_its_coefficients_exactly() {
+        let (policy, theta, steps, hyper) = setup();
+        for s in &steps {
+            let (loss, kl) = s.surrogate_and_kl(&policy, &theta, &hyper);
+            assert_eq!(loss, s.surrogate_at_old());
+            assert!(kl.abs() < 1e-15, "KL at θ_old {kl:e}");
+        }
+    }
+
+    #[test]
     fn conjugate_gradient_solves_a_small_spd_system() {
         // A = [[4, 1], [1, 3]], b = [1, 2]: x = [1/11, 7/11].
         let apply = |v: &[f64]| vec![4.0 * v[0] + v[1], v[0] + 3.0 * v[1]];
-        let x = conjugate_gradient(apply, &[1.0, 2.0], 10);
+        let (x, ax) = conjugate_gradient(apply, &[1.0, 2.0], 10);
         assert!((x[0] - 1.0 / 11.0).abs() < 1e-12 && (x[1] - 7.0 / 11.0).abs() < 1e-12);
+        // A x from CG's own products equals a fresh product.
+        let fresh = apply(&x);
+        assert!((ax[0] - fresh[0]).abs() < 1e-12 && (ax[1] - fresh[1]).abs() < 1e-12);
     }
 
     #[test]
     fn trpo_step_improves_the_surrogate_within_the_trust_region() {
-        let (policy, mut theta, steps, _) = setup();
+        let (policy, mut theta, mut steps, _) = setup();
         let hyper = Hyper { fast_lr: 0.5, ..Hyper::default() };
-        let report = trpo_step(&policy, &mut theta, &steps, &hyper);
+        let report = trpo_step(&policy, &mut theta, &mut steps, &hyper);
         assert!(report.accepted);
         assert!(report.loss_after < report.loss_before);
         assert!(report.kl < hyper.max_kl && report.kl > 0.0);

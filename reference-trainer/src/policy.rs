@@ -7,9 +7,10 @@
 //! its gradient and its exact Hessian-vector product by Pearlmutter's
 //! R-operator — a forward and a backward pass of directional derivatives —
 //! and the Gauss–Newton (= Fisher, for a Gaussian) product of the mean KL.
-//! All batch work is matrix products.
+//! All batch work is matrix products, generic over the float type: the
+//! trainer runs f32, the finite-difference proofs run f64.
 
-use crate::linalg::{Mat, View, gemm};
+use crate::linalg::{Float, Mat, View, gemm};
 use rmrl_gts_core::Pcg32;
 
 /// log(1e-6): the log-std clamp.
@@ -25,25 +26,46 @@ pub struct Policy {
 
 /// The activations of a batch: `hidden[l]` is h_{l+1} = tanh(z_{l+1}); `mean` is μ.
 #[derive(Clone, Debug)]
-pub struct Forward {
-    pub hidden: Vec<Mat>,
-    pub mean: Mat,
+pub struct Forward<F> {
+    pub hidden: Vec<Mat<F>>,
+    pub mean: Mat<F>,
 }
 
-/// What the gradient pass leaves for the Hessian-vector product: δ_l = ∂ℓ/∂z_l per
-/// layer output and e_l = ∂ℓ/∂h_l per hidden layer.
+/// What the gradient pass leaves for the Hessian-vector product: δ_l = ∂ℓ/∂z_l
+/// and e_l = ∂ℓ/∂h_l for every layer l ≥ 1 (index 0 stays empty).
 #[derive(Clone, Debug)]
-pub struct Backward {
-    delta: Vec<Mat>,
-    e: Vec<Mat>,
+pub struct Backward<F> {
+    delta: Vec<Mat<F>>,
+    e: Vec<Mat<F>>,
 }
 
 /// A batch and the weights of ℓ(θ) = Σ_t c_t log π(a_t|s_t).
 #[derive(Clone, Copy, Debug)]
-pub struct Objective<'a> {
-    pub obs: &'a Mat,
-    pub actions: &'a Mat,
-    pub coeffs: &'a [f64],
+pub struct Objective<'a, F> {
+    pub obs: &'a Mat<F>,
+    pub actions: &'a Mat<F>,
+    pub coeffs: &'a [F],
+}
+
+/// Batch-sized buffers of the curvature products, kept per task so that the
+/// conjugate gradient's products allocate nothing.
+#[derive(Debug, Default)]
+pub struct Scratch<F> {
+    r_hidden: Vec<Mat<F>>,
+    r_mean: Mat<F>,
+    current: Mat<F>,
+    next: Mat<F>,
+}
+
+/// K[m][j][i] = Σ_t x̃_tm (1 − h_tj²) δ_ti for the first layer's input x̃ = [s, 1],
+/// its activations h and the second layer's δ of a fixed gradient pass. With it,
+/// the two terms of the HVP that pair a direction in W₁, W₂ with the fixed
+/// backward pass cost (d+1)·h₁·h₂ each instead of N·h₁·h₂ (two of the six
+/// batch-sized GEMMs of a 2-hidden-layer HVP). Building it costs (d+1) GEMMs
+/// of that size, so it pays when d + 1 < 2·(number of HVPs); see `cache_pays`.
+#[derive(Clone, Debug)]
+pub struct FirstLayerCache<F> {
+    k: Vec<F>,
 }
 
 impl Policy {
@@ -86,256 +108,351 @@ impl Policy {
         self.log_std_offset() + self.act_dim()
     }
 
-    fn weights<'a>(&self, theta: &'a [f64], l: usize) -> (View<'a>, &'a [f64]) {
+    fn weights<'a, F: Float>(&self, theta: &'a [F], l: usize) -> (View<'a, F>, &'a [F]) {
         let (w, b) = self.offsets(l);
         let (fan_in, fan_out) = (self.sizes[l], self.sizes[l + 1]);
         (View::new(&theta[w..b], fan_in, fan_out), &theta[b..b + fan_out])
     }
 
-    /// Xavier-uniform weights, zero biases, log-std 0.
-    pub fn init(&self, rng: &mut Pcg32) -> Vec<f64> {
-        let mut theta = vec![0.0; self.param_count()];
+    /// Xavier-uniform weights, zero biases, log-std 0 (drawn in f64, then rounded).
+    pub fn init<F: Float>(&self, rng: &mut Pcg32) -> Vec<F> {
+        let mut theta = vec![F::ZERO; self.param_count()];
         for l in 0..self.layers() {
             let (w, b) = self.offsets(l);
             let (fan_in, fan_out) = (self.sizes[l], self.sizes[l + 1]);
             let limit = (6.0 / (fan_in + fan_out) as f64).sqrt();
             for x in &mut theta[w..b] {
-                *x = limit * (2.0 * rng.next_unit() - 1.0);
+                *x = F::of(limit * (2.0 * rng.next_unit() - 1.0));
             }
         }
         theta
     }
 
     /// The effective log-std and, per dimension, whether it moves with θ (not clamped).
-    pub fn log_std(&self, theta: &[f64]) -> (Vec<f64>, Vec<bool>) {
+    pub fn log_std<F: Float>(&self, theta: &[F]) -> (Vec<f64>, Vec<bool>) {
         let raw = &theta[self.log_std_offset()..];
-        (raw.iter().map(|&s| s.max(MIN_LOG_STD)).collect(), raw.iter().map(|&s| s >= MIN_LOG_STD).collect())
+        (raw.iter().map(|s| s.wide().max(MIN_LOG_STD)).collect(), raw.iter().map(|s| s.wide() >= MIN_LOG_STD).collect())
+    }
+
+    /// e^(k·log σ_d) per action dimension, in F.
+    fn std_power<F: Float>(&self, theta: &[F], k: f64) -> Vec<F> {
+        self.log_std(theta).0.iter().map(|s| F::of((k * s).exp())).collect()
     }
 
     /// μ for a batch of observations (one per row), keeping the activations.
-    pub fn forward(&self, theta: &[f64], obs: &Mat) -> Forward {
+    pub fn forward<F: Float>(&self, theta: &[F], obs: &Mat<F>) -> Forward<F> {
         let n = obs.rows;
-        let mut hidden: Vec<Mat> = Vec::with_capacity(self.layers() - 1);
+        let mut hidden: Vec<Mat<F>> = Vec::with_capacity(self.layers() - 1);
         for l in 0..self.layers() {
             let (w, b) = self.weights(theta, l);
             let input = if l == 0 { obs.view() } else { hidden[l - 1].view() };
             let mut z = Mat::zeros(n, b.len());
-            for i in 0..n {
-                z.row_mut(i).copy_from_slice(b);
-            }
-            gemm(1.0, input, w, 1.0, &mut z.data);
+            gemm(F::ONE, input, w, F::ZERO, &mut z.data);
             if l + 1 == self.layers() {
+                z.add_to_rows(b);
                 return Forward { hidden, mean: z };
             }
-            z.data.iter_mut().for_each(|x| *x = x.tanh());
+            for row in z.data.chunks_exact_mut(b.len()) {
+                row.iter_mut().zip(b).for_each(|(x, &b)| *x = (*x + b).tanh());
+            }
             hidden.push(z);
         }
         unreachable!("a policy has at least one layer")
     }
 
-    /// log π(a_t|s_t) per row.
-    pub fn log_prob(&self, theta: &[f64], fwd: &Forward, actions: &Mat) -> Vec<f64> {
+    /// log π(a_t|s_t) per row, in f64.
+    pub fn log_prob<F: Float>(&self, theta: &[F], fwd: &Forward<F>, actions: &Mat<F>) -> Vec<f64> {
         let (log_std, _) = self.log_std(theta);
+        let inv_std: Vec<f64> = log_std.iter().map(|s| (-s).exp()).collect();
+        let constant: f64 = log_std.iter().map(|s| -s - LOG_SQRT_2PI).sum();
         (0..actions.rows)
             .map(|t| {
                 let (a, mu) = (actions.row(t), fwd.mean.row(t));
-                (0..a.len())
-                    .map(|d| {
-                        let r = (a[d] - mu[d]) * (-log_std[d]).exp();
-                        -0.5 * r * r - log_std[d] - LOG_SQRT_2PI
-                    })
-                    .sum()
+                let squares: f64 = (0..a.len()).map(|d| ((a[d] - mu[d]).wide() * inv_std[d]).powi(2)).sum();
+                constant - 0.5 * squares
             })
             .collect()
     }
 
     /// Draws a ~ N(μ, σ²) per row.
-    pub fn sample(&self, theta: &[f64], mean: &Mat, rng: &mut Pcg32) -> Mat {
+    pub fn sample<F: Float>(&self, theta: &[F], mean: &Mat<F>, rng: &mut Pcg32) -> Mat<F> {
         let (log_std, _) = self.log_std(theta);
         let mut a = mean.clone();
         for t in 0..a.rows {
             for (d, x) in a.row_mut(t).iter_mut().enumerate() {
-                *x += log_std[d].exp() * standard_normal(rng);
+                *x += F::of(log_std[d].exp() * standard_normal(rng));
             }
         }
         a
     }
 
     /// ℓ(θ) = Σ_t c_t log π(a_t|s_t).
-    pub fn objective(&self, theta: &[f64], obj: Objective<'_>) -> f64 {
+    pub fn objective<F: Float>(&self, theta: &[F], obj: Objective<'_, F>) -> f64 {
         let fwd = self.forward(theta, obj.obs);
-        self.log_prob(theta, &fwd, obj.actions).iter().zip(obj.coeffs).map(|(lp, c)| c * lp).sum()
+        self.log_prob(theta, &fwd, obj.actions).iter().zip(obj.coeffs).map(|(lp, c)| c.wide() * lp).sum()
+    }
+
+    /// ∇ℓ(θ).
+    pub fn gradient<F: Float>(&self, theta: &[F], obj: Objective<'_, F>, fwd: &Forward<F>) -> Vec<F> {
+        self.gradient_pass(theta, obj, fwd, None)
     }
 
     /// ∇ℓ(θ), and the pass's intermediates for `hvp`.
-    pub fn gradient(&self, theta: &[f64], obj: Objective<'_>, fwd: &Forward) -> (Vec<f64>, Backward) {
-        let (log_std, free) = self.log_std(theta);
-        let inv_var: Vec<f64> = log_std.iter().map(|s| (-2.0 * s).exp()).collect();
-        let mut grad = vec![0.0; self.param_count()];
-        let mut g_mu = fwd.mean.clone();
+    pub fn gradient_with_passes<F: Float>(&self, theta: &[F], obj: Objective<'_, F>, fwd: &Forward<F>) -> (Vec<F>, Backward<F>) {
+        let layers = self.layers();
+        let mut keep = Backward { delta: vec![Mat::default(); layers], e: vec![Mat::default(); layers] };
+        let grad = self.gradient_pass(theta, obj, fwd, Some(&mut keep));
+        (grad, keep)
+    }
+
+    fn gradient_pass<F: Float>(&self, theta: &[F], obj: Objective<'_, F>, fwd: &Forward<F>, keep: Option<&mut Backward<F>>) -> Vec<F> {
+        let (_, free) = self.log_std(theta);
+        let inv_var = self.std_power(theta, -2.0);
+        let mut grad = vec![F::ZERO; self.param_count()];
+        let mut scratch = Scratch::default();
+        let g_mu = &mut scratch.current;
+        g_mu.clone_from(&fwd.mean);
         let ls = self.log_std_offset();
+        let mut g_ls = vec![0.0; self.act_dim()];
         for t in 0..g_mu.rows {
             let (a, c) = (obj.actions.row(t), obj.coeffs[t]);
             for (d, g) in g_mu.row_mut(t).iter_mut().enumerate() {
                 let diff = a[d] - *g;
                 *g = c * diff * inv_var[d];
-                if free[d] {
-                    grad[ls + d] += c * (diff * diff * inv_var[d] - 1.0);
-                }
+                g_ls[d] += (c * (diff * diff * inv_var[d] - F::ONE)).wide();
             }
         }
-        let bwd = self.backpropagate(theta, obj.obs, fwd, g_mu, &mut grad);
-        (grad, bwd)
+        for d in 0..self.act_dim() {
+            if free[d] {
+                grad[ls + d] = F::of(g_ls[d]);
+            }
+        }
+        self.backpropagate(theta, obj.obs, fwd, &mut scratch, &mut grad, keep);
+        grad
     }
 
-    /// Backward pass from δ_L = ∂ℓ/∂μ: adds the weight and bias gradients into `grad`.
-    fn backpropagate(&self, theta: &[f64], obs: &Mat, fwd: &Forward, g_mu: Mat, grad: &mut [f64]) -> Backward {
-        let layers = self.layers();
-        let mut delta = vec![Mat::zeros(0, 0); layers];
-        let mut e = vec![Mat::zeros(0, 0); layers];
-        delta[layers - 1] = g_mu;
-        for l in (0..layers).rev() {
+    /// Backward pass from δ_L = ∂ℓ/∂μ in `s.current`: adds the weight and bias
+    /// gradients into `grad`, and records δ_l, e_l (l ≥ 1) in `keep` if given.
+    fn backpropagate<F: Float>(
+        &self,
+        theta: &[F],
+        obs: &Mat<F>,
+        fwd: &Forward<F>,
+        s: &mut Scratch<F>,
+        grad: &mut [F],
+        mut keep: Option<&mut Backward<F>>,
+    ) {
+        for l in (0..self.layers()).rev() {
             let (w_at, b_at) = self.offsets(l);
             let input = if l == 0 { obs.view() } else { fwd.hidden[l - 1].view() };
-            let d = &delta[l];
-            gemm(1.0, input.t(), d.view(), 1.0, &mut grad[w_at..b_at]);
-            add_column_sums(d, &mut grad[b_at..b_at + d.cols]);
-            if l > 0 {
-                let (w, _) = self.weights(theta, l);
-                let mut e_l = Mat::zeros(d.rows, self.sizes[l]);
-                gemm(1.0, d.view(), w.t(), 0.0, &mut e_l.data);
-                let h = &fwd.hidden[l - 1];
-                let mut d_prev = e_l.clone();
-                for (x, h) in d_prev.data.iter_mut().zip(&h.data) {
-                    *x *= 1.0 - h * h;
-                }
-                delta[l - 1] = d_prev;
-                e[l] = e_l;
+            gemm(F::ONE, input.t(), s.current.view(), F::ONE, &mut grad[w_at..b_at]);
+            s.current.add_column_sums(&mut grad[b_at..b_at + s.current.cols]);
+            if l == 0 {
+                break;
             }
+            let (w, _) = self.weights(theta, l);
+            s.next.reshape(s.current.rows, self.sizes[l]);
+            gemm(F::ONE, s.current.view(), w.t(), F::ZERO, &mut s.next.data);
+            if let Some(k) = keep.as_deref_mut() {
+                k.delta[l].clone_from(&s.current);
+                k.e[l].clone_from(&s.next);
+            }
+            for (x, &h) in s.next.data.iter_mut().zip(&fwd.hidden[l - 1].data) {
+                *x *= F::ONE - h * h;
+            }
+            std::mem::swap(&mut s.current, &mut s.next);
         }
-        Backward { delta, e }
     }
 
-    /// Directional derivatives of the activations along v: R{h_l} and R{μ} = J_μ v.
-    fn r_forward(&self, theta: &[f64], obs: &Mat, fwd: &Forward, v: &[f64]) -> (Vec<Mat>, Mat) {
+    /// Directional derivatives of the activations along v: R{h_l} into
+    /// `s.r_hidden`, R{μ} = J_μ v into `s.r_mean`.
+    fn r_forward<F: Float>(&self, theta: &[F], obs: &Mat<F>, fwd: &Forward<F>, v: &[F], s: &mut Scratch<F>) {
         let n = obs.rows;
-        let mut r_hidden: Vec<Mat> = Vec::with_capacity(self.layers() - 1);
-        for l in 0..self.layers() {
+        let layers = self.layers();
+        s.r_hidden.resize_with(layers - 1, Mat::default);
+        for l in 0..layers {
             let (vw, vb) = self.weights(v, l);
+            let (done, rest) = s.r_hidden.split_at_mut(l.min(layers - 1));
+            let rz = if l + 1 == layers { &mut s.r_mean } else { &mut rest[0] };
+            rz.reshape(n, vb.len());
             let input = if l == 0 { obs.view() } else { fwd.hidden[l - 1].view() };
-            let mut rz = Mat::zeros(n, vb.len());
-            for i in 0..n {
-                rz.row_mut(i).copy_from_slice(vb);
-            }
-            gemm(1.0, input, vw, 1.0, &mut rz.data);
+            gemm(F::ONE, input, vw, F::ZERO, &mut rz.data);
             if l > 0 {
                 let (w, _) = self.weights(theta, l);
-                gemm(1.0, r_hidden[l - 1].view(), w, 1.0, &mut rz.data);
+                gemm(F::ONE, done[l - 1].view(), w, F::ONE, &mut rz.data);
             }
-            if l + 1 == self.layers() {
-                return (r_hidden, rz);
+            if l + 1 == layers {
+                rz.add_to_rows(vb);
+            } else {
+                // R{h} = (R{z} + R{b}) ⊙ (1 − h²), one pass.
+                for (row, h) in rz.data.chunks_exact_mut(vb.len()).zip(fwd.hidden[l].data.chunks_exact(vb.len())) {
+                    for ((x, &b), &h) in row.iter_mut().zip(vb).zip(h) {
+                        *x = (*x + b) * (F::ONE - h * h);
+                    }
+                }
             }
-            for (x, h) in rz.data.iter_mut().zip(&fwd.hidden[l].data) {
-                *x *= 1.0 - h * h;
-            }
-            r_hidden.push(rz);
         }
-        unreachable!("a policy has at least one layer")
     }
 
-    /// The exact Hessian-vector product ∇²ℓ(θ)·v (Pearlmutter's R-operator).
-    pub fn hvp(&self, theta: &[f64], obj: Objective<'_>, fwd: &Forward, bwd: &Backward, v: &[f64]) -> Vec<f64> {
-        let (log_std, free) = self.log_std(theta);
-        let inv_var: Vec<f64> = log_std.iter().map(|s| (-2.0 * s).exp()).collect();
-        let ls = self.log_std_offset();
-        let v_ls: Vec<f64> = (0..self.act_dim()).map(|d| if free[d] { v[ls + d] } else { 0.0 }).collect();
-        let (r_hidden, r_mu) = self.r_forward(theta, obj.obs, fwd, v);
-        let mut out = vec![0.0; self.param_count()];
-        // R{∂ℓ/∂μ} and R{∂ℓ/∂log σ}: d(1/σ²) = −2/σ²·d log σ.
-        let mut r_delta = r_mu.clone();
-        for t in 0..r_delta.rows {
-            let (a, mu, c) = (obj.actions.row(t), fwd.mean.row(t), obj.coeffs[t]);
-            for (d, r) in r_delta.row_mut(t).iter_mut().enumerate() {
-                let diff = a[d] - mu[d];
-                let r_mu_d = *r;
-                *r = c * inv_var[d] * (-r_mu_d - 2.0 * diff * v_ls[d]);
-                if free[d] {
-                    out[ls + d] += c * inv_var[d] * (-2.0 * diff * r_mu_d - 2.0 * diff * diff * v_ls[d]);
+    /// Whether building a `FirstLayerCache` costs less than it saves over `hvps` products.
+    pub fn cache_pays(&self, hvps: usize) -> bool {
+        self.layers() >= 2 && self.sizes[0] + 1 < 2 * hvps
+    }
+
+    /// The first-layer cache of a gradient pass (see `FirstLayerCache`).
+    pub fn first_layer_cache<F: Float>(&self, obs: &Mat<F>, fwd: &Forward<F>, bwd: &Backward<F>) -> FirstLayerCache<F> {
+        let (d, h1, h2) = (self.sizes[0], self.sizes[1], self.sizes[2]);
+        let (h, delta) = (&fwd.hidden[0], &bwd.delta[1]);
+        let mut k = vec![F::ZERO; (d + 1) * h1 * h2];
+        let mut scaled = Mat::zeros(obs.rows, h1);
+        for m in 0..=d {
+            for t in 0..obs.rows {
+                let x = if m < d { obs.row(t)[m] } else { F::ONE };
+                for (o, &hj) in scaled.row_mut(t).iter_mut().zip(h.row(t)) {
+                    *o = x * (F::ONE - hj * hj);
                 }
+            }
+            gemm(F::ONE, scaled.view().t(), delta.view(), F::ZERO, &mut k[m * h1 * h2..(m + 1) * h1 * h2]);
+        }
+        FirstLayerCache { k }
+    }
+
+    /// out ← ∇²ℓ(θ)·v, exact (Pearlmutter's R-operator), with the gradient pass's
+    /// `fwd`, `bwd` and, if built from them, its first-layer cache.
+    #[allow(clippy::too_many_arguments)]
+    pub fn hvp<F: Float>(
+        &self,
+        theta: &[F],
+        obj: Objective<'_, F>,
+        fwd: &Forward<F>,
+        bwd: &Backward<F>,
+        cache: Option<&FirstLayerCache<F>>,
+        v: &[F],
+        s: &mut Scratch<F>,
+        out: &mut [F],
+    ) {
+        let (_, free) = self.log_std(theta);
+        let inv_var = self.std_power(theta, -2.0);
+        let ls = self.log_std_offset();
+        let v_ls: Vec<F> = (0..self.act_dim()).map(|d| if free[d] { v[ls + d] } else { F::ZERO }).collect();
+        self.r_forward(theta, obj.obs, fwd, v, s);
+        out.fill(F::ZERO);
+        // R{∂ℓ/∂μ} and R{∂ℓ/∂log σ}: d(1/σ²) = −2/σ²·d log σ.
+        std::mem::swap(&mut s.current, &mut s.r_mean);
+        let two = F::of(2.0);
+        let mut r_ls = vec![0.0; self.act_dim()];
+        for t in 0..s.current.rows {
+            let (a, mu, c) = (obj.actions.row(t), fwd.mean.row(t), obj.coeffs[t]);
+            for (d, r) in s.current.row_mut(t).iter_mut().enumerate() {
+                let diff = a[d] - mu[d];
+                let r_mu = *r;
+                *r = c * inv_var[d] * (-r_mu - two * diff * v_ls[d]);
+                r_ls[d] += (c * inv_var[d] * (-two * diff * r_mu - two * diff * diff * v_ls[d])).wide();
+            }
+        }
+        for d in 0..self.act_dim() {
+            if free[d] {
+                out[ls + d] = F::of(r_ls[d]);
             }
         }
         for l in (0..self.layers()).rev() {
             let (w_at, b_at) = self.offsets(l);
             let input = if l == 0 { obj.obs.view() } else { fwd.hidden[l - 1].view() };
-            gemm(1.0, input.t(), r_delta.view(), 1.0, &mut out[w_at..b_at]);
-            if l > 0 {
-                gemm(1.0, r_hidden[l - 1].view().t(), bwd.delta[l].view(), 1.0, &mut out[w_at..b_at]);
+            gemm(F::ONE, input.t(), s.current.view(), F::ONE, &mut out[w_at..b_at]);
+            s.current.add_column_sums(&mut out[b_at..b_at + s.current.cols]);
+            if l == 0 {
+                break;
             }
-            add_column_sums(&r_delta, &mut out[b_at..b_at + r_delta.cols]);
-            if l > 0 {
-                let (w, _) = self.weights(theta, l);
-                let (vw, _) = self.weights(v, l);
-                let mut r_e = Mat::zeros(r_delta.rows, self.sizes[l]);
-                gemm(1.0, r_delta.view(), w.t(), 0.0, &mut r_e.data);
-                gemm(1.0, bwd.delta[l].view(), vw.t(), 1.0, &mut r_e.data);
-                let (h, rh, e) = (&fwd.hidden[l - 1], &r_hidden[l - 1], &bwd.e[l]);
-                for i in 0..r_e.data.len() {
-                    let hi = h.data[i];
-                    r_e.data[i] = r_e.data[i] * (1.0 - hi * hi) - 2.0 * e.data[i] * hi * rh.data[i];
+            let cached = if l == 1 { cache } else { None };
+            let (w, _) = self.weights(theta, l);
+            let (vw, _) = self.weights(v, l);
+            s.next.reshape(s.current.rows, self.sizes[l]);
+            gemm(F::ONE, s.current.view(), w.t(), F::ZERO, &mut s.next.data);
+            match cached {
+                Some(c) => self.add_cached_terms(c, v, out),
+                None => {
+                    gemm(F::ONE, s.r_hidden[l - 1].view().t(), bwd.delta[l].view(), F::ONE, &mut out[w_at..b_at]);
+                    gemm(F::ONE, bwd.delta[l].view(), vw.t(), F::ONE, &mut s.next.data);
                 }
-                r_delta = r_e;
             }
+            let (h, rh, e) = (&fwd.hidden[l - 1].data, &s.r_hidden[l - 1].data, &bwd.e[l].data);
+            for (((x, &h), &rh), &e) in s.next.data.iter_mut().zip(h).zip(rh).zip(e) {
+                *x = *x * (F::ONE - h * h) - two * e * h * rh;
+            }
+            std::mem::swap(&mut s.current, &mut s.next);
         }
-        out
     }
 
-    /// G·u for the batch's weighted mean KL(π_θ ‖ π_θ+) at θ+ = θ: exact for a
-    /// Gaussian, J_μᵀ diag(w/σ²) J_μ u for the mean and 2·Σw·u for each free log-std.
-    pub fn kl_hessian_product(&self, theta: &[f64], obs: &Mat, fwd: &Forward, weights: &[f64], u: &[f64]) -> Vec<f64> {
-        let (log_std, free) = self.log_std(theta);
-        let (_, mut y) = self.r_forward(theta, obs, fwd, u);
-        for t in 0..y.rows {
-            for (d, x) in y.row_mut(t).iter_mut().enumerate() {
-                *x *= weights[t] * (-2.0 * log_std[d]).exp();
+    /// The cache's share of the HVP: R{h₁}ᵀδ₂ into ∂/∂W₂ and δ₂V₂ᵀ's path into
+    /// ∂/∂[W₁; b₁] (whose block, like v's, is (d+1) × h₁ contiguous in θ).
+    fn add_cached_terms<F: Float>(&self, cache: &FirstLayerCache<F>, v: &[F], out: &mut [F]) {
+        let (d, h1, h2) = (self.sizes[0], self.sizes[1], self.sizes[2]);
+        let (w1, _) = self.offsets(1);
+        let (first, second) = out.split_at_mut(w1);
+        let (v_first, v_second) = (&v[..w1], &v[w1..w1 + h1 * h2]);
+        let out_w1 = &mut second[..h1 * h2];
+        for m in 0..=d {
+            for j in 0..h1 {
+                let k = &cache.k[(m * h1 + j) * h2..(m * h1 + j + 1) * h2];
+                let (v_row, out_row) = (&v_second[j * h2..(j + 1) * h2], &mut out_w1[j * h2..(j + 1) * h2]);
+                let mut acc = F::ZERO;
+                let scale = v_first[m * h1 + j];
+                for i in 0..h2 {
+                    acc += k[i] * v_row[i];
+                    out_row[i] += scale * k[i];
+                }
+                first[m * h1 + j] += acc;
             }
         }
-        let mut out = vec![0.0; self.param_count()];
-        self.backpropagate(theta, obs, fwd, y, &mut out);
-        let total: f64 = weights.iter().sum();
+    }
+
+    /// out ← G·u for the batch's weighted mean KL(π_θ ‖ π_θ+) at θ+ = θ: exact
+    /// for a Gaussian, J_μᵀ diag(w/σ²) J_μ u for the mean and 2·Σw·u for each
+    /// free log-std.
+    #[allow(clippy::too_many_arguments)]
+    pub fn kl_hessian_product<F: Float>(
+        &self,
+        theta: &[F],
+        obs: &Mat<F>,
+        fwd: &Forward<F>,
+        weights: &[F],
+        u: &[F],
+        s: &mut Scratch<F>,
+        out: &mut [F],
+    ) {
+        let (_, free) = self.log_std(theta);
+        let inv_var = self.std_power(theta, -2.0);
+        self.r_forward(theta, obs, fwd, u, s);
+        std::mem::swap(&mut s.current, &mut s.r_mean);
+        for t in 0..s.current.rows {
+            for (d, x) in s.current.row_mut(t).iter_mut().enumerate() {
+                *x *= weights[t] * inv_var[d];
+            }
+        }
+        out.fill(F::ZERO);
+        self.backpropagate(theta, obs, fwd, s, out, None);
+        let total: f64 = weights.iter().map(|w| w.wide()).sum();
         let ls = self.log_std_offset();
         for d in 0..self.act_dim() {
             if free[d] {
-                out[ls + d] += 2.0 * total * u[ls + d];
+                out[ls + d] += F::of(2.0 * total * u[ls + d].wide());
             }
         }
-        out
     }
 
     /// Σ_t w_t KL(N(μ_old, σ_old) ‖ N(μ, σ)) per row, summed over action dimensions.
-    pub fn weighted_kl(&self, theta_old: &[f64], fwd_old: &Forward, theta: &[f64], fwd: &Forward, weights: &[f64]) -> f64 {
+    pub fn weighted_kl<F: Float>(&self, theta_old: &[F], fwd_old: &Forward<F>, theta: &[F], fwd: &Forward<F>, weights: &[F]) -> f64 {
         let (ls_old, _) = self.log_std(theta_old);
         let (ls, _) = self.log_std(theta);
+        let inv_2var: Vec<f64> = ls.iter().map(|s| 0.5 * (-2.0 * s).exp()).collect();
+        let constant: f64 = (0..ls.len()).map(|d| ls[d] - ls_old[d] + (2.0 * ls_old[d]).exp() * inv_2var[d] - 0.5).sum();
         (0..fwd.mean.rows)
             .map(|t| {
                 let (mo, m) = (fwd_old.mean.row(t), fwd.mean.row(t));
-                let kl: f64 = (0..m.len())
-                    .map(|d| {
-                        let var = (2.0 * ls[d]).exp();
-                        let var_old = (2.0 * ls_old[d]).exp();
-                        ls[d] - ls_old[d] + (var_old + (mo[d] - m[d]).powi(2)) / (2.0 * var) - 0.5
-                    })
-                    .sum();
-                weights[t] * kl
+                let squares: f64 = (0..m.len()).map(|d| (mo[d] - m[d]).wide().powi(2) * inv_2var[d]).sum();
+                weights[t].wide() * (constant + squares)
             })
             .sum()
-    }
-}
-
-fn add_column_sums(m: &Mat, out: &mut [f64]) {
-    for i in 0..m.rows {
-        for (o, x) in out.iter_mut().zip(m.row(i)) {
-            *o += x;
-        }
     }
 }
 
@@ -348,21 +465,22 @@ pub fn standard_normal(rng: &mut Pcg32) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    //! Finite-difference proofs of every derivative, in f64, on a small net.
+    //! Finite-difference proofs of every derivative, in f64, on a small net; and
+    //! the f32 instance checked against the f64 one.
     use super::*;
 
     struct Case {
         policy: Policy,
         theta: Vec<f64>,
-        obs: Mat,
-        actions: Mat,
+        obs: Mat<f64>,
+        actions: Mat<f64>,
         coeffs: Vec<f64>,
     }
 
     fn case(seed: u64) -> Case {
         let policy = Policy::new(3, &[5, 4], 2);
         let mut rng = Pcg32::new(seed, 1);
-        let mut theta = policy.init(&mut rng);
+        let mut theta: Vec<f64> = policy.init(&mut rng);
         let ls = policy.log_std_offset();
         theta[ls] = -0.3;
         theta[ls + 1] = 0.2;
@@ -377,7 +495,7 @@ mod tests {
         Case { policy, theta, obs, actions, coeffs }
     }
 
-    fn objective(c: &Case) -> Objective<'_> {
+    fn objective(c: &Case) -> Objective<'_, f64> {
         Objective { obs: &c.obs, actions: &c.actions, coeffs: &c.coeffs }
     }
 
@@ -385,16 +503,34 @@ mod tests {
         theta.iter().zip(v).map(|(t, v)| t + eps * v).collect()
     }
 
-    fn max_rel_error(a: &[f64], b: &[f64]) -> f64 {
+    fn max_rel_error<F: Float>(a: &[F], b: &[f64]) -> f64 {
         let scale = b.iter().fold(1e-8f64, |m, x| m.max(x.abs()));
-        a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+        a.iter().zip(b).map(|(x, y)| (x.wide() - y).abs()).fold(0.0, f64::max) / scale
+    }
+
+    fn hvp_of<F: Float>(p: &Policy, theta: &[F], obj: Objective<'_, F>, v: &[F], cached: bool) -> Vec<F> {
+        let fwd = p.forward(theta, obj.obs);
+        let (_, bwd) = p.gradient_with_passes(theta, obj, &fwd);
+        let cache = cached.then(|| p.first_layer_cache(obj.obs, &fwd, &bwd));
+        let mut out = vec![F::ZERO; theta.len()];
+        p.hvp(theta, obj, &fwd, &bwd, cache.as_ref(), v, &mut Scratch::default(), &mut out);
+        out
+    }
+
+    fn kl_product_of<F: Float>(p: &Policy, theta: &[F], obs: &Mat<F>, weights: &[F], u: &[F]) -> Vec<F> {
+        let fwd = p.forward(theta, obs);
+        let mut out = vec![F::ZERO; theta.len()];
+        p.kl_hessian_product(theta, obs, &fwd, weights, u, &mut Scratch::default(), &mut out);
+        out
     }
 
     #[test]
     fn gradient_matches_central_differences() {
         let c = case(1);
         let fwd = c.policy.forward(&c.theta, &c.obs);
-        let (grad, _) = c.policy.gradient(&c.theta, objective(&c), &fwd);
+        let (grad, bwd) = c.policy.gradient_with_passes(&c.theta, objective(&c), &fwd);
+        assert_eq!(grad, c.policy.gradient(&c.theta, objective(&c), &fwd), "the same gradient with or without its passes");
+        assert_eq!(bwd.delta.len(), 3);
         let eps = 1e-6;
         let fd: Vec<f64> = (0..c.theta.len())
             .map(|i| {
@@ -410,20 +546,30 @@ mod tests {
     }
 
     #[test]
-    fn hessian_vector_product_matches_differences_of_the_gradient() {
+    fn hessian_vector_product_matches_differences_of_the_gradient_with_and_without_the_cache() {
         let c = case(2);
         let mut rng = Pcg32::new(9, 9);
         let v: Vec<f64> = (0..c.theta.len()).map(|_| rng.next_unit() - 0.5).collect();
-        let fwd = c.policy.forward(&c.theta, &c.obs);
-        let (_, bwd) = c.policy.gradient(&c.theta, objective(&c), &fwd);
-        let hv = c.policy.hvp(&c.theta, objective(&c), &fwd, &bwd, &v);
         let eps = 1e-5;
-        let grad_at = |t: &[f64]| c.policy.gradient(t, objective(&c), &c.policy.forward(t, &c.obs)).0;
+        let grad_at = |t: &[f64]| c.policy.gradient(t, objective(&c), &c.policy.forward(t, &c.obs));
         let up = grad_at(&perturbed(&c.theta, &v, eps));
         let down = grad_at(&perturbed(&c.theta, &v, -eps));
         let fd: Vec<f64> = up.iter().zip(&down).map(|(u, d)| (u - d) / (2.0 * eps)).collect();
-        let err = max_rel_error(&hv, &fd);
+        let plain = hvp_of(&c.policy, &c.theta, objective(&c), &v, false);
+        let cached = hvp_of(&c.policy, &c.theta, objective(&c), &v, true);
+        let err = max_rel_error(&plain, &fd);
         assert!(err < 1e-7, "HVP relative error {err:e}");
+        // The cache regroups the same sums: equal to rounding.
+        let gap = max_rel_error(&cached, &plain);
+        assert!(gap < 1e-13, "cached HVP differs by {gap:e}");
+    }
+
+    #[test]
+    fn the_cache_pays_for_low_dimensional_inputs_only() {
+        // 2D navigation (d = 2) and HalfCheetah (d = 17) over 21 HVPs; not Ant (d = 111).
+        let p = |d| Policy::new(d, &[64, 64], 2);
+        assert!(p(2).cache_pays(21) && p(17).cache_pays(21) && !p(111).cache_pays(21));
+        assert!(!Policy::new(2, &[], 2).cache_pays(21), "needs a hidden layer");
     }
 
     #[test]
@@ -435,7 +581,7 @@ mod tests {
         let mut random = || (0..c.theta.len()).map(|_| rng.next_unit() - 0.5).collect::<Vec<f64>>();
         let (u, w) = (random(), random());
         let fwd = c.policy.forward(&c.theta, &c.obs);
-        let gu = c.policy.kl_hessian_product(&c.theta, &c.obs, &fwd, &weights, &u);
+        let gu = kl_product_of(&c.policy, &c.theta, &c.obs, &weights, &u);
         let kl_along = |x: &[f64], eps: f64| {
             let t = perturbed(&c.theta, x, eps);
             c.policy.weighted_kl(&c.theta, &fwd, &t, &c.policy.forward(&t, &c.obs), &weights)
@@ -452,16 +598,45 @@ mod tests {
     }
 
     #[test]
+    fn the_f32_instance_agrees_with_the_proven_f64_one() {
+        // Same inputs rounded to f32 (a 64-wide net, 200 rows): gradient, HVP (cached)
+        // and KL product within 1e-4 of the largest entry. Measured: 1e-6 … 1e-5.
+        let p = Policy::new(3, &[64, 64], 2);
+        let mut rng = Pcg32::new(21, 2);
+        let theta: Vec<f64> = p.init(&mut rng);
+        let n = 200;
+        let mut draw = |k: usize, lo: f64| (0..k).map(|_| rng.next_unit() + lo).collect::<Vec<f64>>();
+        let (obs, actions, coeffs) = (Mat::from_vec(n, 3, draw(n * 3, -0.5)), Mat::from_vec(n, 2, draw(n * 2, -0.5)), draw(n, -0.4));
+        let (v, weights) = (draw(theta.len(), -0.5), vec![1.0 / n as f64; n]);
+        let narrow = |x: &[f64]| x.iter().map(|&y| y as f32).collect::<Vec<f32>>();
+        let narrow_mat = |m: &Mat<f64>| Mat::from_vec(m.rows, m.cols, narrow(&m.data));
+        let (theta32, obs32, actions32, coeffs32, v32, weights32) =
+            (narrow(&theta), narrow_mat(&obs), narrow_mat(&actions), narrow(&coeffs), narrow(&v), narrow(&weights));
+        let obj = Objective { obs: &obs, actions: &actions, coeffs: &coeffs };
+        let obj32 = Objective { obs: &obs32, actions: &actions32, coeffs: &coeffs32 };
+        let g = p.gradient(&theta, obj, &p.forward(&theta, &obs));
+        let g32 = p.gradient(&theta32, obj32, &p.forward(&theta32, &obs32));
+        let hv = hvp_of(&p, &theta, obj, &v, false);
+        let hv32 = hvp_of(&p, &theta32, obj32, &v32, true);
+        let gv = kl_product_of(&p, &theta, &obs, &weights, &v);
+        let gv32 = kl_product_of(&p, &theta32, &obs32, &weights32, &v32);
+        for (name, a, b) in [("gradient", &g32, &g), ("HVP", &hv32, &hv), ("KL product", &gv32, &gv)] {
+            let err = max_rel_error(a, b);
+            assert!(err < 1e-4, "{name}: f32 vs f64 relative error {err:e}");
+        }
+    }
+
+    #[test]
     fn clamped_log_std_has_no_gradient_or_curvature() {
         let mut c = case(4);
         let ls = c.policy.log_std_offset();
         c.theta[ls] = -20.0;
         let fwd = c.policy.forward(&c.theta, &c.obs);
-        let (grad, bwd) = c.policy.gradient(&c.theta, objective(&c), &fwd);
+        let grad = c.policy.gradient(&c.theta, objective(&c), &fwd);
         assert_eq!(grad[ls], 0.0);
         let mut v = vec![0.0; c.theta.len()];
         v[ls] = 1.0;
-        let hv = c.policy.hvp(&c.theta, objective(&c), &fwd, &bwd, &v);
+        let hv = hvp_of(&c.policy, &c.theta, objective(&c), &v, false);
         assert!(hv.iter().all(|&x| x == 0.0));
     }
 
@@ -469,12 +644,15 @@ mod tests {
     fn xavier_init_respects_its_limit_and_zeroes_biases() {
         let p = Policy::new(2, &[64, 64], 2);
         assert_eq!(p.param_count(), 2 * 64 + 64 + 64 * 64 + 64 + 64 * 2 + 2 + 2);
-        let theta = p.init(&mut Pcg32::new(0, 0));
+        let theta: Vec<f64> = p.init(&mut Pcg32::new(0, 0));
         let (w, b) = p.offsets(1);
         let limit = (6.0f64 / 128.0).sqrt();
         assert!(theta[w..b].iter().all(|x| x.abs() <= limit));
         assert!(theta[b..b + 64].iter().all(|&x| x == 0.0));
         assert!(theta[p.log_std_offset()..].iter().all(|&x| x == 0.0));
+        // The f32 init is the f64 one rounded.
+        let theta32: Vec<f32> = p.init(&mut Pcg32::new(0, 0));
+        assert!(theta32.iter().zip(&theta).all(|(a, b)| *a == *b as f32));
     }
 
     #[test]

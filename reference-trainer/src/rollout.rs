@@ -2,17 +2,18 @@
 //! each step's policy evaluation is one batched forward pass.
 
 use crate::env::EnvKind;
-use crate::linalg::Mat;
+use crate::linalg::{Float, Mat};
 use crate::policy::Policy;
 use rmrl_gts_core::{Pcg32, Point};
 use std::ops::Range;
 use std::time::{Duration, Instant};
 
 /// Episodes stacked row by row: episode e's steps are rows `episodes[e]`.
+/// Observations and actions are in the policy's float type F.
 #[derive(Clone, Debug)]
-pub struct Batch {
-    pub obs: Mat,
-    pub actions: Mat,
+pub struct Batch<F> {
+    pub obs: Mat<F>,
+    pub actions: Mat<F>,
     pub rewards: Vec<f64>,
     pub episodes: Vec<Range<usize>>,
     /// Time spent in the environments' steps (physics) and in the policy.
@@ -20,7 +21,7 @@ pub struct Batch {
     pub policy_time: Duration,
 }
 
-impl Batch {
+impl<F: Float> Batch<F> {
     /// The weights of the batch mean M (SPEC §7): 1 / (episodes · episode length).
     pub fn weights(&self) -> Vec<f64> {
         let mut w = vec![0.0; self.rewards.len()];
@@ -51,45 +52,48 @@ impl Batch {
 }
 
 /// Samples `episodes` episodes of at most `horizon` steps of θ on `task`.
-pub fn sample(
+pub fn sample<F: Float>(
     kind: EnvKind,
     policy: &Policy,
-    theta: &[f64],
+    theta: &[F],
     task: Point,
     episodes: usize,
     horizon: usize,
     rng: &mut Pcg32,
-) -> Batch {
+) -> Batch<F> {
     let (obs_dim, act_dim) = (kind.obs_dim(), kind.act_dim());
     let mut envs: Vec<_> = (0..episodes).map(|_| kind.make(task)).collect();
     let mut current = Mat::zeros(episodes, obs_dim);
+    let mut next_obs = vec![0.0; obs_dim];
     for (e, env) in envs.iter_mut().enumerate() {
-        env.reset(rng, current.row_mut(e));
+        env.reset(rng, &mut next_obs);
+        narrow_into(&next_obs, current.row_mut(e));
     }
     // Per episode: observations, actions, rewards, in step order.
-    let mut trace: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = vec![Default::default(); episodes];
+    let mut trace: Vec<(Vec<F>, Vec<F>, Vec<f64>)> = vec![Default::default(); episodes];
     let mut active: Vec<usize> = (0..episodes).collect();
-    let mut next_obs = vec![0.0; obs_dim];
+    let mut action = vec![0.0; act_dim];
     let (mut env_time, mut policy_time) = (Duration::ZERO, Duration::ZERO);
     for _ in 0..horizon {
         if active.is_empty() {
             break;
         }
         let clock = Instant::now();
-        let obs = Mat::from_vec(active.len(), obs_dim, active.iter().flat_map(|&e| current.row(e).to_vec()).collect());
+        let obs = Mat::from_vec(active.len(), obs_dim, active.iter().flat_map(|&e| current.row(e).iter().copied()).collect());
         let fwd = policy.forward(theta, &obs);
         let actions = policy.sample(theta, &fwd.mean, rng);
         policy_time += clock.elapsed();
         let mut still = Vec::with_capacity(active.len());
         for (k, &e) in active.iter().enumerate() {
             let clock = Instant::now();
-            let (reward, done) = envs[e].step(actions.row(k), &mut next_obs);
+            action.iter_mut().zip(actions.row(k)).for_each(|(a, x)| *a = x.wide());
+            let (reward, done) = envs[e].step(&action, &mut next_obs);
             env_time += clock.elapsed();
             let (o, a, r) = &mut trace[e];
             o.extend_from_slice(obs.row(k));
             a.extend_from_slice(actions.row(k));
             r.push(reward);
-            current.row_mut(e).copy_from_slice(&next_obs);
+            narrow_into(&next_obs, current.row_mut(e));
             if !done {
                 still.push(e);
             }
@@ -114,4 +118,8 @@ pub fn sample(
     batch.obs.rows = batch.rewards.len();
     batch.actions.rows = batch.rewards.len();
     batch
+}
+
+fn narrow_into<F: Float>(x: &[f64], out: &mut [F]) {
+    out.iter_mut().zip(x).for_each(|(o, &x)| *o = F::of(x));
 }

@@ -2,6 +2,7 @@
 //! and adapts on each in parallel, records the post-adaptation scores back
 //! into the engine, and takes one TRPO meta-step.
 
+use crate::linalg::Real;
 use crate::maml::{Inner, StepReport, TaskStep, trpo_step};
 use crate::policy::Policy;
 use crate::rollout::sample;
@@ -48,7 +49,7 @@ pub struct State {
     pub config: RunConfig,
     /// The next epoch to run.
     pub epoch: u32,
-    pub theta: Vec<f64>,
+    pub theta: Vec<Real>,
     /// The engine's own snapshot (`Engine::save`), hex-encoded.
     pub engine: String,
 }
@@ -90,7 +91,7 @@ struct TaskTimes {
 }
 
 /// Samples, adapts and re-samples one task: its meta-step share and its record.
-fn task_step(config: &RunConfig, policy: &Policy, theta: &[f64], epoch: u32, index: usize, task: Point) -> (TaskStep, TaskRecord, TaskTimes) {
+fn task_step(config: &RunConfig, policy: &Policy, theta: &[Real], epoch: u32, index: usize, task: Point) -> (TaskStep<Real>, TaskRecord, TaskTimes) {
     let h = &config.hyper;
     let (kind, episodes, horizon) = (config.env, config.episodes, config.horizon);
     let clock = Instant::now();
@@ -128,7 +129,7 @@ pub fn run_epoch(state: &mut State, engine: &mut Engine) -> Result<(Vec<TaskReco
     }
     let scores: Vec<f64> = records.iter().map(|r| r.post).collect();
     engine.record(epoch, &tasks, &scores).map_err(|e| format!("record({epoch}): {e}"))?;
-    let report: StepReport = trpo_step(&policy, &mut state.theta, &steps, &config.hyper);
+    let report: StepReport = trpo_step(&policy, &mut state.theta, &mut steps, &config.hyper);
     state.epoch += 1;
     state.engine = snapshot_hex(engine);
     let mean = |f: fn(&TaskRecord) -> f64| records.iter().map(f).sum::<f64>() / records.len() as f64;
