@@ -207,6 +207,16 @@ impl<F: Float> Mat<F> {
         View::new(&self.data, self.rows, self.cols)
     }
 
+    /// The elements of rows `r`, row-major.
+    pub fn rows_data(&self, r: std::ops::Range<usize>) -> &[F] {
+        &self.data[r.start * self.cols..r.end * self.cols]
+    }
+
+    /// Rows `r` as a matrix.
+    pub fn rows_view(&self, r: std::ops::Range<usize>) -> View<'_, F> {
+        View::new(self.rows_data(r.clone()), r.len(), self.cols)
+    }
+
     /// Σ over rows, added into `out`.
     pub fn add_column_sums(&self, out: &mut [F]) {
         for row in self.data.chunks_exact(self.cols.max(1)) {
@@ -261,11 +271,12 @@ impl<F: Float> View<'_, F> {
     }
 }
 
-/// Output sides up to this go to `skinny`: the action dimension (2 to 8) and
-/// low-dimensional observations, where matrixmultiply's 16-wide tiles would
-/// waste most of their work and its packing copies the whole large operand.
-/// (A small inner dimension wastes nothing there, so it stays.)
-const SKINNY: usize = 8;
+/// Output sides up to this go to `skinny`: 2D navigation's action and
+/// observation dimensions, where matrixmultiply's 16-wide tiles would waste
+/// most of their work. Measured on 256-row blocks: 2 columns 4.2 µs by loops
+/// against 7.9 by matrixmultiply, 6 columns 10.7 against 7.7. (A small inner
+/// dimension wastes nothing there, so it stays.)
+const SKINNY: usize = 4;
 
 /// C ← α·A·B + β·C, with C row-major `A.rows × B.cols`. With β = 0, C's old
 /// contents are not read.
@@ -348,7 +359,7 @@ fn skinny<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [
 /// aᵀb in F with eight fixed partial sums (a fixed order, so the same bits
 /// every run) that the compiler keeps in vector lanes.
 #[inline]
-fn dot_lanes<F: Float>(a: &[F], b: &[F]) -> F {
+pub fn dot_lanes<F: Float>(a: &[F], b: &[F]) -> F {
     let mut lanes = [F::ZERO; 8];
     let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
     let tail: F = a8.remainder().iter().zip(b8.remainder()).map(|(&x, &y)| x * y).sum();

@@ -10,8 +10,9 @@
 //! All batch work is matrix products, generic over the float type: the
 //! trainer runs f32, the finite-difference proofs run f64.
 
-use crate::linalg::{Float, Mat, View, gemm};
+use crate::linalg::{Float, Mat, View, axpy, dot_lanes, gemm};
 use rmrl_gts_core::Pcg32;
+use std::ops::Range;
 
 /// log(1e-6): the log-std clamp.
 pub const MIN_LOG_STD: f64 = -13.815_510_557_964_274;
@@ -227,24 +228,27 @@ impl Policy {
                 grad[ls + d] = F::of(g_ls[d]);
             }
         }
-        self.backpropagate(theta, obj.obs, fwd, &mut scratch, &mut grad, keep);
+        self.backpropagate(theta, obj.obs, fwd, 0..obj.obs.rows, &mut scratch, &mut grad, keep);
         grad
     }
 
-    /// Backward pass from δ_L = ∂ℓ/∂μ in `s.current`: adds the weight and bias
-    /// gradients into `grad`, and records δ_l, e_l (l ≥ 1) in `keep` if given.
+    /// Backward pass over `rows` from δ_L = ∂ℓ/∂μ of those rows in `s.current`:
+    /// adds the weight and bias gradients into `grad`, and records δ_l, e_l
+    /// (l ≥ 1) in `keep` if given (then `rows` must be the whole batch).
+    #[allow(clippy::too_many_arguments)]
     fn backpropagate<F: Float>(
         &self,
         theta: &[F],
         obs: &Mat<F>,
         fwd: &Forward<F>,
+        rows: Range<usize>,
         s: &mut Scratch<F>,
         grad: &mut [F],
         mut keep: Option<&mut Backward<F>>,
     ) {
         for l in (0..self.layers()).rev() {
             let (w_at, b_at) = self.offsets(l);
-            let input = if l == 0 { obs.view() } else { fwd.hidden[l - 1].view() };
+            let input = if l == 0 { obs.rows_view(rows.clone()) } else { fwd.hidden[l - 1].rows_view(rows.clone()) };
             gemm(F::ONE, input.t(), s.current.view(), F::ONE, &mut grad[w_at..b_at]);
             s.current.add_column_sums(&mut grad[b_at..b_at + s.current.cols]);
             if l == 0 {
@@ -257,25 +261,24 @@ impl Policy {
                 k.delta[l].clone_from(&s.current);
                 k.e[l].clone_from(&s.next);
             }
-            for (x, &h) in s.next.data.iter_mut().zip(&fwd.hidden[l - 1].data) {
+            for (x, &h) in s.next.data.iter_mut().zip(fwd.hidden[l - 1].rows_data(rows.clone())) {
                 *x *= F::ONE - h * h;
             }
             std::mem::swap(&mut s.current, &mut s.next);
         }
     }
 
-    /// Directional derivatives of the activations along v: R{h_l} into
-    /// `s.r_hidden`, R{μ} = J_μ v into `s.r_mean`.
-    fn r_forward<F: Float>(&self, theta: &[F], obs: &Mat<F>, fwd: &Forward<F>, v: &[F], s: &mut Scratch<F>) {
-        let n = obs.rows;
+    /// Directional derivatives along v of the activations of `rows`: R{h_l}
+    /// into `s.r_hidden`, R{μ} = J_μ v into `s.r_mean`.
+    fn r_forward<F: Float>(&self, theta: &[F], obs: &Mat<F>, fwd: &Forward<F>, v: &[F], rows: Range<usize>, s: &mut Scratch<F>) {
         let layers = self.layers();
         s.r_hidden.resize_with(layers - 1, Mat::default);
         for l in 0..layers {
             let (vw, vb) = self.weights(v, l);
             let (done, rest) = s.r_hidden.split_at_mut(l.min(layers - 1));
             let rz = if l + 1 == layers { &mut s.r_mean } else { &mut rest[0] };
-            rz.reshape(n, vb.len());
-            let input = if l == 0 { obs.view() } else { fwd.hidden[l - 1].view() };
+            rz.reshape(rows.len(), vb.len());
+            let input = if l == 0 { obs.rows_view(rows.clone()) } else { fwd.hidden[l - 1].rows_view(rows.clone()) };
             gemm(F::ONE, input, vw, F::ZERO, &mut rz.data);
             if l > 0 {
                 let (w, _) = self.weights(theta, l);
@@ -285,7 +288,8 @@ impl Policy {
                 rz.add_to_rows(vb);
             } else {
                 // R{h} = (R{z} + R{b}) ⊙ (1 − h²), one pass.
-                for (row, h) in rz.data.chunks_exact_mut(vb.len()).zip(fwd.hidden[l].data.chunks_exact(vb.len())) {
+                let h = fwd.hidden[l].rows_data(rows.clone());
+                for (row, h) in rz.data.chunks_exact_mut(vb.len()).zip(h.chunks_exact(vb.len())) {
                     for ((x, &b), &h) in row.iter_mut().zip(vb).zip(h) {
                         *x = (*x + b) * (F::ONE - h * h);
                     }
@@ -335,51 +339,53 @@ impl Policy {
         let inv_var = self.std_power(theta, -2.0);
         let ls = self.log_std_offset();
         let v_ls: Vec<F> = (0..self.act_dim()).map(|d| if free[d] { v[ls + d] } else { F::ZERO }).collect();
-        self.r_forward(theta, obj.obs, fwd, v, s);
         out.fill(F::ZERO);
-        // R{∂ℓ/∂μ} and R{∂ℓ/∂log σ}: d(1/σ²) = −2/σ²·d log σ.
-        std::mem::swap(&mut s.current, &mut s.r_mean);
         let two = F::of(2.0);
         let mut r_ls = vec![0.0; self.act_dim()];
-        for t in 0..s.current.rows {
-            let (a, mu, c) = (obj.actions.row(t), fwd.mean.row(t), obj.coeffs[t]);
-            for (d, r) in s.current.row_mut(t).iter_mut().enumerate() {
-                let diff = a[d] - mu[d];
-                let r_mu = *r;
-                *r = c * inv_var[d] * (-r_mu - two * diff * v_ls[d]);
-                r_ls[d] += (c * inv_var[d] * (-two * diff * r_mu - two * diff * diff * v_ls[d])).wide();
+        for rows in blocks(obj.obs.rows) {
+            self.r_forward(theta, obj.obs, fwd, v, rows.clone(), s);
+            // R{∂ℓ/∂μ} and R{∂ℓ/∂log σ}: d(1/σ²) = −2/σ²·d log σ.
+            std::mem::swap(&mut s.current, &mut s.r_mean);
+            for (k, t) in rows.clone().enumerate() {
+                let (a, mu, c) = (obj.actions.row(t), fwd.mean.row(t), obj.coeffs[t]);
+                for (d, r) in s.current.row_mut(k).iter_mut().enumerate() {
+                    let diff = a[d] - mu[d];
+                    let r_mu = *r;
+                    *r = c * inv_var[d] * (-r_mu - two * diff * v_ls[d]);
+                    r_ls[d] += (c * inv_var[d] * (-two * diff * r_mu - two * diff * diff * v_ls[d])).wide();
+                }
             }
+            for l in (0..self.layers()).rev() {
+                let (w_at, b_at) = self.offsets(l);
+                let input = if l == 0 { obj.obs.rows_view(rows.clone()) } else { fwd.hidden[l - 1].rows_view(rows.clone()) };
+                gemm(F::ONE, input.t(), s.current.view(), F::ONE, &mut out[w_at..b_at]);
+                s.current.add_column_sums(&mut out[b_at..b_at + s.current.cols]);
+                if l == 0 {
+                    break;
+                }
+                let (w, _) = self.weights(theta, l);
+                let (vw, _) = self.weights(v, l);
+                s.next.reshape(s.current.rows, self.sizes[l]);
+                gemm(F::ONE, s.current.view(), w.t(), F::ZERO, &mut s.next.data);
+                if l != 1 || cache.is_none() {
+                    let delta = bwd.delta[l].rows_view(rows.clone());
+                    gemm(F::ONE, s.r_hidden[l - 1].view().t(), delta, F::ONE, &mut out[w_at..b_at]);
+                    gemm(F::ONE, delta, vw.t(), F::ONE, &mut s.next.data);
+                }
+                let (h, e) = (fwd.hidden[l - 1].rows_data(rows.clone()), bwd.e[l].rows_data(rows.clone()));
+                for (((x, &h), &rh), &e) in s.next.data.iter_mut().zip(h).zip(&s.r_hidden[l - 1].data).zip(e) {
+                    *x = *x * (F::ONE - h * h) - two * e * h * rh;
+                }
+                std::mem::swap(&mut s.current, &mut s.next);
+            }
+        }
+        if let Some(c) = cache {
+            self.add_cached_terms(c, v, out);
         }
         for d in 0..self.act_dim() {
             if free[d] {
                 out[ls + d] = F::of(r_ls[d]);
             }
-        }
-        for l in (0..self.layers()).rev() {
-            let (w_at, b_at) = self.offsets(l);
-            let input = if l == 0 { obj.obs.view() } else { fwd.hidden[l - 1].view() };
-            gemm(F::ONE, input.t(), s.current.view(), F::ONE, &mut out[w_at..b_at]);
-            s.current.add_column_sums(&mut out[b_at..b_at + s.current.cols]);
-            if l == 0 {
-                break;
-            }
-            let cached = if l == 1 { cache } else { None };
-            let (w, _) = self.weights(theta, l);
-            let (vw, _) = self.weights(v, l);
-            s.next.reshape(s.current.rows, self.sizes[l]);
-            gemm(F::ONE, s.current.view(), w.t(), F::ZERO, &mut s.next.data);
-            match cached {
-                Some(c) => self.add_cached_terms(c, v, out),
-                None => {
-                    gemm(F::ONE, s.r_hidden[l - 1].view().t(), bwd.delta[l].view(), F::ONE, &mut out[w_at..b_at]);
-                    gemm(F::ONE, bwd.delta[l].view(), vw.t(), F::ONE, &mut s.next.data);
-                }
-            }
-            let (h, rh, e) = (&fwd.hidden[l - 1].data, &s.r_hidden[l - 1].data, &bwd.e[l].data);
-            for (((x, &h), &rh), &e) in s.next.data.iter_mut().zip(h).zip(rh).zip(e) {
-                *x = *x * (F::ONE - h * h) - two * e * h * rh;
-            }
-            std::mem::swap(&mut s.current, &mut s.next);
         }
     }
 
@@ -395,13 +401,8 @@ impl Policy {
             for j in 0..h1 {
                 let k = &cache.k[(m * h1 + j) * h2..(m * h1 + j + 1) * h2];
                 let (v_row, out_row) = (&v_second[j * h2..(j + 1) * h2], &mut out_w1[j * h2..(j + 1) * h2]);
-                let mut acc = F::ZERO;
-                let scale = v_first[m * h1 + j];
-                for i in 0..h2 {
-                    acc += k[i] * v_row[i];
-                    out_row[i] += scale * k[i];
-                }
-                first[m * h1 + j] += acc;
+                first[m * h1 + j] += dot_lanes(k, v_row);
+                axpy(v_first[m * h1 + j], k, out_row);
             }
         }
     }
@@ -422,15 +423,17 @@ impl Policy {
     ) {
         let (_, free) = self.log_std(theta);
         let inv_var = self.std_power(theta, -2.0);
-        self.r_forward(theta, obs, fwd, u, s);
-        std::mem::swap(&mut s.current, &mut s.r_mean);
-        for t in 0..s.current.rows {
-            for (d, x) in s.current.row_mut(t).iter_mut().enumerate() {
-                *x *= weights[t] * inv_var[d];
-            }
-        }
         out.fill(F::ZERO);
-        self.backpropagate(theta, obs, fwd, s, out, None);
+        for rows in blocks(obs.rows) {
+            self.r_forward(theta, obs, fwd, u, rows.clone(), s);
+            std::mem::swap(&mut s.current, &mut s.r_mean);
+            for (k, t) in rows.clone().enumerate() {
+                for (d, x) in s.current.row_mut(k).iter_mut().enumerate() {
+                    *x *= weights[t] * inv_var[d];
+                }
+            }
+            self.backpropagate(theta, obs, fwd, rows, s, out, None);
+        }
         let total: f64 = weights.iter().map(|w| w.wide()).sum();
         let ls = self.log_std_offset();
         for d in 0..self.act_dim() {
@@ -454,6 +457,15 @@ impl Policy {
             })
             .sum()
     }
+}
+
+/// Rows per block of the curvature products: a block's intermediates (a few
+/// 256 × 64 matrices) stay in L2 while the batch's fixed passes stream through.
+const BLOCK_ROWS: usize = 256;
+
+/// 0..n in consecutive blocks of `BLOCK_ROWS` (the last one shorter).
+fn blocks(n: usize) -> impl Iterator<Item = Range<usize>> {
+    (0..n.div_ceil(BLOCK_ROWS)).map(move |b| b * BLOCK_ROWS..((b + 1) * BLOCK_ROWS).min(n))
 }
 
 /// A standard normal draw by Box–Muller (one of the pair; simple and reproducible).
