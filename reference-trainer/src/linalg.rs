@@ -248,16 +248,6 @@ impl<'a, F: Float> View<'a, F> {
         View { rows: self.cols, cols: self.rows, row_stride: self.col_stride, col_stride: self.row_stride, ..self }
     }
 
-    pub fn rows(&self) -> usize {
-        self.rows
-    }
-
-    pub fn cols(&self) -> usize {
-        self.cols
-    }
-}
-
-impl<F: Float> View<'_, F> {
     #[inline]
     fn at(&self, i: usize, j: usize) -> F {
         self.data[i * self.row_stride as usize + j * self.col_stride as usize]
@@ -371,13 +361,6 @@ pub fn dot_lanes<F: Float>(a: &[F], b: &[F]) -> F {
     lanes.iter().copied().sum::<F>() + tail
 }
 
-/// A·B as a new matrix.
-pub fn matmul<F: Float>(a: View<'_, F>, b: View<'_, F>) -> Mat<F> {
-    let mut c = Mat::zeros(a.rows, b.cols);
-    gemm(F::ONE, a, b, F::ZERO, &mut c.data);
-    c
-}
-
 /// aᵀb, accumulated in f64 so that long f32 vectors keep their digits.
 #[inline]
 pub fn dot<F: Float>(a: &[F], b: &[F]) -> f64 {
@@ -395,6 +378,12 @@ pub fn axpy<F: Float>(alpha: F, x: &[F], y: &mut [F]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn matmul<F: Float>(a: View<'_, F>, b: View<'_, F>) -> Mat<F> {
+        let mut c = Mat::zeros(a.rows, b.cols);
+        gemm(F::ONE, a, b, F::ZERO, &mut c.data);
+        c
+    }
 
     #[test]
     fn gemm_with_transposes_matches_a_naive_product() {

@@ -1,8 +1,8 @@
 //! Learning must be real: a small, seeded 2D-navigation run (8 tasks × 10
 //! episodes × 100 steps, 12 epochs) through the same engine-driven loop users
-//! run. Measured over seeds 0–3 for both strategies (release build): the last
-//! epoch's post-adaptation return beat its pre-adaptation return by 8.8 to
-//! 26.8, and beat epoch 0's post-adaptation return by 78 to 170. The asserted
+//! run. Measured over seeds 0–3 for both strategies (release build, f32): the
+//! last epoch's post-adaptation return beat its pre-adaptation return by 8.7 to
+//! 24.0, and beat epoch 0's post-adaptation return by 79 to 170. The asserted
 //! margins, 5 and 50, sit well inside that spread.
 
 use rmrl_gts_trainer::run::{RunConfig, StrategyName};

@@ -170,9 +170,9 @@ fn resets_are_noisy_around_qpos0_and_leave_no_log_file() {
 /// HalfCheetah-Vel learns in a tiny seeded setting (6 tasks × 5 episodes × 100
 /// steps, 10 epochs): the meta-policy's mean post-adaptation score on fixed
 /// velocities 0.25, 0.75, …, 2.75 (same evaluation streams before and after) rises.
-/// Measured (release, seeds 0–2, both strategies): +1.2 to +2.4 after 10 epochs
-/// (+0.6 to +1.2 after 5); the evaluation's own noise across its seeds is
-/// SD 0.16 (−46.50 … −45.98 for the untrained policy). Asserted: > 0.6.
+/// Measured (release, f32, seeds 0–2, both strategies): +1.19 to +2.34 after 10
+/// epochs (+0.57 to +1.16 after 5); the evaluation's own noise across its seeds
+/// is SD 0.17 (−46.50 … −45.98 for the untrained policy). Asserted: > 0.6.
 mod learning {
     use rmrl_gts_trainer::env::EnvKind;
     use rmrl_gts_trainer::eval::evaluate;

@@ -23,35 +23,43 @@ fn physics_throughput(kind: EnvKind) {
     use rmrl_gts_trainer::env::velocity::{FRAME_SKIP, Robot, Velocity};
     use std::time::Instant;
     let robot = if kind == EnvKind::AntVel { Robot::Ant } else { Robot::HalfCheetah };
-    let steps = if robot == Robot::Ant { 4_000 } else { 20_000 };
+    let (rounds, steps) = (9, if robot == Robot::Ant { 500 } else { 3_000 });
     let mut rng = Pcg32::new(1, 1);
     let mut obs = vec![0.0; robot.obs_dim()];
     let actions: Vec<Vec<f64>> = (0..steps).map(|_| (0..robot.act_dim()).map(|_| 20.0 * rng.next_unit() - 10.0).collect()).collect();
-    // Env loop: 5 mj_steps + mj_rnePostConstraint + observation + reward, resets on done.
     let mut env = Velocity::new(robot, 1.0).unwrap();
     env.reset(&mut rng, &mut obs);
-    let clock = Instant::now();
-    for a in &actions {
-        if env.step(a, &mut obs).1 {
-            env.reset(&mut rng, &mut obs);
-        }
-    }
-    let env_rate = steps as f64 / clock.elapsed().as_secs_f64();
-    // Bare physics: the same number of mj_steps with the same controls.
     let mut data = mujoco_rs::prelude::MjData::new(robot.model().unwrap());
-    let clock = Instant::now();
-    for a in &actions {
-        for (c, x) in data.ctrl_mut().iter_mut().zip(a) {
-            *c = x / 10.0;
+    // The two loops alternate in rounds, so a change of the VM's speed hits both.
+    let (mut env_rates, mut bare_rates, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        // Env loop: 5 mj_steps + observation + reward (+ mj_rnePostConstraint for Ant), resets on done.
+        let clock = Instant::now();
+        for a in &actions {
+            if env.step(a, &mut obs).1 {
+                env.reset(&mut rng, &mut obs);
+            }
         }
-        for _ in 0..FRAME_SKIP {
-            data.step();
+        let env_rate = steps as f64 / clock.elapsed().as_secs_f64();
+        // Bare physics: the same number of mj_steps with the same controls.
+        let clock = Instant::now();
+        for a in &actions {
+            for (c, x) in data.ctrl_mut().iter_mut().zip(a) {
+                *c = x / 10.0;
+            }
+            for _ in 0..FRAME_SKIP {
+                data.step();
+            }
         }
+        let bare_rate = (steps * FRAME_SKIP) as f64 / clock.elapsed().as_secs_f64();
+        ratios.push(bare_rate / FRAME_SKIP as f64 / env_rate);
+        env_rates.push(env_rate);
+        bare_rates.push(bare_rate);
     }
-    let bare_rate = (steps * FRAME_SKIP) as f64 / clock.elapsed().as_secs_f64();
-    println!("{} physics, one core:", kind.label());
+    let (env_rate, bare_rate, ratio) = (median(env_rates), median(bare_rates), median(ratios));
+    println!("{} physics, one core, medians of {rounds} alternating rounds:", kind.label());
     println!("  bare mj_step          {bare_rate:>10.0} steps/s  ({:.0} env-step equivalents/s)", bare_rate / FRAME_SKIP as f64);
-    println!("  env step (5 mj_step)  {env_rate:>10.0} steps/s  -> {:.3}x the bare physics time (target <= 1.25)", bare_rate / FRAME_SKIP as f64 / env_rate);
+    println!("  env step (5 mj_step)  {env_rate:>10.0} steps/s  -> {ratio:.3}x the bare physics time (target <= 1.25)");
 }
 
 fn main() {
