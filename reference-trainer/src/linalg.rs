@@ -31,8 +31,6 @@ pub trait Float:
     + SubAssign
     + MulAssign
     + Sum
-    + serde::Serialize
-    + serde::de::DeserializeOwned
 {
     const ZERO: Self;
     const ONE: Self;

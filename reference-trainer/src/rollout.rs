@@ -120,6 +120,7 @@ pub fn sample<F: Float>(
     batch
 }
 
+/// The environment's f64 observation, rounded into the policy's float type.
 fn narrow_into<F: Float>(x: &[f64], out: &mut [F]) {
     out.iter_mut().zip(x).for_each(|(o, &x)| *o = F::of(x));
 }
