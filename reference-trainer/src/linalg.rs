@@ -222,11 +222,12 @@ impl<'a, F: Float> View<'a, F> {
         self.data[i * self.row_stride as usize + j * self.col_stride as usize]
     }
 
-    /// Row i as a slice, if its elements are contiguous.
+    /// Row i as a slice; only for a view whose rows are contiguous.
     #[inline]
-    fn row_slice(&self, i: usize) -> Option<&[F]> {
+    fn row_slice(&self, i: usize) -> &[F] {
+        assert_eq!(self.col_stride, 1, "row_slice of a view with strided rows");
         let start = i * self.row_stride as usize;
-        (self.col_stride == 1).then(|| &self.data[start..start + self.cols])
+        &self.data[start..start + self.cols]
     }
 }
 
@@ -280,7 +281,7 @@ fn skinny<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [
         // Rows of A against the few columns of B: dot products over k.
         let bt: Vec<F> = (0..n).flat_map(|j| (0..k).map(move |p| b.at(p, j))).collect();
         for (i, c_row) in c.chunks_exact_mut(n).enumerate() {
-            let a_row = a.row_slice(i).unwrap_or_default();
+            let a_row = a.row_slice(i);
             for (j, out) in c_row.iter_mut().enumerate() {
                 scale(dot_lanes(a_row, &bt[j * k..(j + 1) * k]), out);
             }
@@ -303,7 +304,7 @@ fn skinny<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [
         // A few rows of C, each a long combination of the rows of B.
         let mut acc = vec![F::ZERO; m * n];
         for p in 0..k {
-            let b_row = b.row_slice(p).unwrap_or_default();
+            let b_row = b.row_slice(p);
             for i in 0..m {
                 axpy(a.at(i, p), b_row, &mut acc[i * n..(i + 1) * n]);
             }
