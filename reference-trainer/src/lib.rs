@@ -5,6 +5,7 @@ pub mod advantage;
 pub mod cli;
 pub mod env;
 pub mod eval;
+mod kernel64;
 pub mod linalg;
 pub mod maml;
 pub mod plots;

@@ -4,6 +4,7 @@
 //! matrixmultiply takes arbitrary strides, so transposed operands cost nothing:
 //! a `View` is a matrix or its transpose over borrowed data.
 
+use crate::kernel64;
 use std::fmt::Debug;
 use std::iter::Sum;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -107,7 +108,38 @@ macro_rules! impl_float {
 }
 
 impl_float!(f64, matrixmultiply::dgemm, f64::tanh);
-impl_float!(f32, matrixmultiply::sgemm, fast_tanh);
+impl_float!(f32, sgemm, fast_tanh);
+
+/// f32 products: outputs 64 columns wide (the hidden layers') by `kernel64`
+/// where the CPU has AVX-512, everything else by matrixmultiply.
+///
+/// # Safety
+/// As `Float::gemm_raw`.
+#[allow(clippy::too_many_arguments)]
+unsafe fn sgemm(
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f32,
+    a: *const f32,
+    rsa: isize,
+    csa: isize,
+    b: *const f32,
+    rsb: isize,
+    csb: isize,
+    beta: f32,
+    c: *mut f32,
+    rsc: isize,
+    csc: isize,
+) {
+    let row_major_64 = n == kernel64::WIDTH && rsc == n as isize && csc == 1;
+    // SAFETY: the caller's contract, and C row-major m × 64 as kernel64 needs.
+    if row_major_64 && unsafe { kernel64::gemm(m, k, alpha, a, rsa, csa, b, rsb, csb, beta, c) } {
+        return;
+    }
+    // SAFETY: forwarded from the caller's contract.
+    unsafe { matrixmultiply::sgemm(m, k, n, alpha, a, rsa, csa, b, rsb, csb, beta, c, rsc, csc) }
+}
 
 /// tanh in f32 by the 13/6 rational minimax approximation that Eigen uses
 /// (`generic_fast_tanh_float`), on x clamped to ±7.905 where tanh rounds to ±1.
@@ -188,12 +220,19 @@ impl<F: Float> Mat<F> {
 
     /// Σ over rows, added into `out`.
     pub fn add_column_sums(&self, out: &mut [F]) {
-        for row in self.data.chunks_exact(self.cols.max(1)) {
-            for (o, &x) in out.iter_mut().zip(row) {
-                *o += x;
-            }
+        add_column_sums(&self.data, self.cols, out);
+    }
+}
+
+any_cpu! {
+/// Σ over the rows of the row-major `data` (`cols` wide), added into `out`.
+fn add_column_sums<F: Float>(data: &[F], cols: usize, out: &mut [F]) {
+    for row in data.chunks_exact(cols.max(1)) {
+        for (o, &x) in out.iter_mut().zip(row) {
+            *o += x;
         }
     }
+}
 }
 
 /// A borrowed matrix with strides; `t()` swaps them.
@@ -230,6 +269,32 @@ impl<'a, F: Float> View<'a, F> {
         &self.data[start..start + self.cols]
     }
 }
+
+/// Defines a generic function over `F: Float` whose loops are compiled twice:
+/// for the baseline target (SSE2, 4 f32 lanes) and for AVX-512 (16 lanes), the
+/// second used where the CPU has it. The same operations in the same order, so
+/// the same results either way; only the vector width differs.
+macro_rules! any_cpu {
+    ($(#[$attr:meta])* $vis:vis fn $name:ident<F: Float>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$attr])*
+        $vis fn $name<F: Float>($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            fn portable<F: Float>($($arg: $ty),*) $(-> $ret)? $body
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f")]
+            unsafe fn avx512<F: Float>($($arg: $ty),*) $(-> $ret)? {
+                portable($($arg),*)
+            }
+            #[cfg(target_arch = "x86_64")]
+            if $crate::kernel64::available() {
+                // SAFETY: the CPU has AVX-512F.
+                return unsafe { avx512($($arg),*) };
+            }
+            portable($($arg),*)
+        }
+    };
+}
+pub(crate) use any_cpu;
 
 /// Output sides up to this go to `skinny`: 2D navigation's action and
 /// observation dimensions, where matrixmultiply's 16-wide tiles would waste
@@ -272,6 +337,7 @@ pub fn gemm<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut
     }
 }
 
+any_cpu! {
 /// The product by plain loops that the compiler vectorises, when C has at most
 /// `SKINNY` columns or rows and the large operand's layout suits; false otherwise.
 fn skinny<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [F]) -> bool {
@@ -314,6 +380,7 @@ fn skinny<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [
         return false;
     }
     true
+}
 }
 
 /// aᵀb in F with eight fixed partial sums (a fixed order, so the same bits

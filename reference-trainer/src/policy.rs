@@ -10,7 +10,7 @@
 //! All batch work is matrix products, generic over the float type: the
 //! trainer runs f32, the finite-difference proofs run f64.
 
-use crate::linalg::{Float, Mat, View, axpy, dot_lanes, gemm};
+use crate::linalg::{Float, Mat, View, any_cpu, axpy, dot_lanes, gemm};
 use rmrl_gts_core::Pcg32;
 use std::ops::Range;
 
@@ -153,9 +153,7 @@ impl Policy {
                 z.add_to_rows(b);
                 return Forward { hidden, mean: z };
             }
-            for row in z.data.chunks_exact_mut(b.len()) {
-                row.iter_mut().zip(b).for_each(|(x, &b)| *x = (*x + b).tanh());
-            }
+            tanh_of_biased(&mut z.data, b);
             hidden.push(z);
         }
         unreachable!("a policy has at least one layer")
@@ -261,9 +259,7 @@ impl Policy {
                 k.delta[l].clone_from(&s.current);
                 k.e[l].clone_from(&s.next);
             }
-            for (x, &h) in s.next.data.iter_mut().zip(fwd.hidden[l - 1].rows_data(rows.clone())) {
-                *x *= F::ONE - h * h;
-            }
+            times_tanh_slope(&mut s.next.data, fwd.hidden[l - 1].rows_data(rows.clone()));
             std::mem::swap(&mut s.current, &mut s.next);
         }
     }
@@ -287,13 +283,7 @@ impl Policy {
             if l + 1 == layers {
                 rz.add_to_rows(vb);
             } else {
-                // R{h} = (R{z} + R{b}) ⊙ (1 − h²), one pass.
-                let h = fwd.hidden[l].rows_data(rows.clone());
-                for (row, h) in rz.data.chunks_exact_mut(vb.len()).zip(h.chunks_exact(vb.len())) {
-                    for ((x, &b), &h) in row.iter_mut().zip(vb).zip(h) {
-                        *x = (*x + b) * (F::ONE - h * h);
-                    }
-                }
+                r_tanh_of_biased(&mut rz.data, vb, fwd.hidden[l].rows_data(rows.clone()));
             }
         }
     }
@@ -373,9 +363,7 @@ impl Policy {
                     gemm(F::ONE, delta, vw.t(), F::ONE, &mut s.next.data);
                 }
                 let (h, e) = (fwd.hidden[l - 1].rows_data(rows.clone()), bwd.e[l].rows_data(rows.clone()));
-                for (((x, &h), &rh), &e) in s.next.data.iter_mut().zip(h).zip(&s.r_hidden[l - 1].data).zip(e) {
-                    *x = *x * (F::ONE - h * h) - two * e * h * rh;
-                }
+                r_delta_of_tanh(&mut s.next.data, h, &s.r_hidden[l - 1].data, e);
                 std::mem::swap(&mut s.current, &mut s.next);
             }
         }
@@ -457,6 +445,46 @@ impl Policy {
             })
             .sum()
     }
+}
+
+// The batch passes between the matrix products, compiled for AVX-512 where the
+// CPU has it (see `any_cpu`): each is a share of every product's time.
+any_cpu! {
+/// z ← tanh(z + b) for each row z of the row-major `z`.
+fn tanh_of_biased<F: Float>(z: &mut [F], b: &[F]) {
+    for row in z.chunks_exact_mut(b.len()) {
+        row.iter_mut().zip(b).for_each(|(x, &b)| *x = (*x + b).tanh());
+    }
+}
+}
+
+any_cpu! {
+/// x ← x ⊙ (1 − h²): through a tanh layer backwards.
+fn times_tanh_slope<F: Float>(x: &mut [F], h: &[F]) {
+    x.iter_mut().zip(h).for_each(|(x, &h)| *x *= F::ONE - h * h);
+}
+}
+
+any_cpu! {
+/// R{h} = (R{z} + R{b}) ⊙ (1 − h²) for each row, R{z} in `x`.
+fn r_tanh_of_biased<F: Float>(x: &mut [F], r_b: &[F], h: &[F]) {
+    for (row, h) in x.chunks_exact_mut(r_b.len()).zip(h.chunks_exact(r_b.len())) {
+        for ((x, &b), &h) in row.iter_mut().zip(r_b).zip(h) {
+            *x = (*x + b) * (F::ONE - h * h);
+        }
+    }
+}
+}
+
+any_cpu! {
+/// R{δ} = R{e} ⊙ (1 − h²) − 2·e ⊙ h ⊙ R{h}, R{e} in `x`: the R-operator through
+/// δ = e ⊙ (1 − h²).
+fn r_delta_of_tanh<F: Float>(x: &mut [F], h: &[F], r_h: &[F], e: &[F]) {
+    let two = F::of(2.0);
+    for (((x, &h), &rh), &e) in x.iter_mut().zip(h).zip(r_h).zip(e) {
+        *x = *x * (F::ONE - h * h) - two * e * h * rh;
+    }
+}
 }
 
 /// Rows per block of the curvature products: a block's intermediates (a few

@@ -1,9 +1,10 @@
 //! Learning must be real: a small, seeded 2D-navigation run (8 tasks × 10
 //! episodes × 100 steps, 12 epochs) through the same engine-driven loop users
 //! run. Measured over seeds 0–3 for both strategies (release build, f32): the
-//! last epoch's post-adaptation return beat its pre-adaptation return by 8.7 to
-//! 24.0, and beat epoch 0's post-adaptation return by 79 to 170. The asserted
-//! margins, 5 and 50, sit well inside that spread.
+//! last epoch's post-adaptation return beat its pre-adaptation return by 6.9 to
+//! 21.5, and beat epoch 0's post-adaptation return by 81 to 169. The asserted
+//! margins, 5 and 50, sit below the whole spread (seed 0, the one tested: 17.1
+//! and 164 for uniform, 14.5 and 169 for rmrl_gts).
 
 use rmrl_gts_trainer::run::{RunConfig, StrategyName};
 use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};

@@ -5,11 +5,18 @@
 //!
 //! Run: cargo run --release -p rmrl-gts-trainer [--features mujoco] --bin rmrl-gts-bench -- [ENV] [EPOCHS]
 //! ENV: navigation (default), halfcheetah-vel, ant-vel.
+//!
+//! `-- products` instead times the policy's batch products alone on one core
+//! (minimum and median of many calls): the numbers to compare two builds by,
+//! since a single call's minimum hardly moves with the VM's load.
 
 use clap::ValueEnum;
 use rmrl_gts_trainer::env::EnvKind;
 use rmrl_gts_trainer::run::RunConfig;
 use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
+
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -62,7 +69,60 @@ fn physics_throughput(kind: EnvKind) {
     println!("  env step (5 mj_step)  {env_rate:>10.0} steps/s  -> {ratio:.3}x the bare physics time (target <= 1.25)");
 }
 
+/// One core, synthetic batches of the two shapes that matter: 2D navigation's
+/// 2-64-64-2 net on 20 × 100 rows and HalfCheetah's 20-64-64-6 on 20 × 200.
+fn products() {
+    use rmrl_gts_core::Pcg32;
+    use rmrl_gts_trainer::linalg::{Mat, Real, gemm};
+    use rmrl_gts_trainer::policy::{Objective, Policy, Scratch};
+    use std::hint::black_box;
+    use std::time::Instant;
+    fn time(name: &str, reps: usize, mut f: impl FnMut()) {
+        let mut samples: Vec<f64> = (0..reps)
+            .map(|_| {
+                let clock = Instant::now();
+                f();
+                clock.elapsed().as_secs_f64() * 1e6
+            })
+            .collect();
+        samples.sort_by(f64::total_cmp);
+        println!("  {name:<22} min {:>8.1} us   median {:>8.1} us", samples[0], samples[reps / 2]);
+    }
+    for (label, obs_dim, act_dim, rows) in [("2D navigation", 2, 2, 2000), ("HalfCheetah-Vel", 20, 6, 4000)] {
+        let policy = Policy::new(obs_dim, &[64, 64], act_dim);
+        let mut rng = Pcg32::new(7, 1);
+        let mut uniform = |n: usize| -> Vec<Real> { (0..n).map(|_| (2.0 * rng.next_unit() - 1.0) as Real).collect() };
+        let theta: Vec<Real> = policy.init(&mut Pcg32::new(3, 1));
+        let obs = Mat::from_vec(rows, obs_dim, uniform(rows * obs_dim));
+        let actions = Mat::from_vec(rows, act_dim, uniform(rows * act_dim));
+        let (coeffs, v) = (uniform(rows), uniform(policy.param_count()));
+        let obj = Objective { obs: &obs, actions: &actions, coeffs: &coeffs };
+        let fwd = policy.forward(&theta, &obs);
+        let (_, bwd) = policy.gradient_with_passes(&theta, obj, &fwd);
+        let cache = policy.first_layer_cache(&obs, &fwd, &bwd);
+        let (mut s, mut out) = (Scratch::default(), vec![0.0; policy.param_count()]);
+        println!("{label}: {obs_dim}-64-64-{act_dim} net, {rows} rows, one core:");
+        let reps = 300;
+        let (hidden, mut z) = (Mat::from_vec(rows, 64, uniform(rows * 64)), vec![0.0; rows * 64]);
+        let w = Mat::from_vec(64, 64, uniform(64 * 64));
+        time("gemm rows x 64 x 64", reps, || gemm(1.0, hidden.view(), w.view(), 0.0, black_box(&mut z)));
+        let mut wz = vec![0.0; 64 * 64];
+        time("gemm 64 x rows x 64", reps, || gemm(1.0, hidden.view().t(), hidden.view(), 0.0, black_box(&mut wz)));
+        let narrow = Mat::from_vec(rows, act_dim, uniform(rows * act_dim));
+        let w_out = Mat::from_vec(64, act_dim, uniform(64 * act_dim));
+        time("gemm rows x act x 64", reps, || gemm(1.0, narrow.view(), w_out.view().t(), 0.0, black_box(&mut z)));
+        time("forward", reps, || drop(black_box(policy.forward(&theta, &obs))));
+        time("gradient", reps, || drop(black_box(policy.gradient(&theta, obj, &fwd))));
+        time("hvp", reps, || policy.hvp(&theta, obj, &fwd, &bwd, None, &v, &mut s, black_box(&mut out)));
+        time("hvp, first-layer cache", reps, || policy.hvp(&theta, obj, &fwd, &bwd, Some(&cache), &v, &mut s, black_box(&mut out)));
+        time("kl_hessian_product", reps, || policy.kl_hessian_product(&theta, &obs, &fwd, &coeffs, &v, &mut s, black_box(&mut out)));
+    }
+}
+
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("products") {
+        return products();
+    }
     let mut args = std::env::args().skip(1);
     let kind = args.next().map_or(EnvKind::Navigation, |a| EnvKind::from_str(&a, true).expect("ENV: navigation, halfcheetah-vel or ant-vel"));
     let epochs: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(if kind.is_mujoco() { 2 } else { 5 }).max(1);
