@@ -124,7 +124,14 @@ fn main() {
         return products();
     }
     let mut args = std::env::args().skip(1);
-    let kind = args.next().map_or(EnvKind::Navigation, |a| EnvKind::from_str(&a, true).expect("ENV: navigation, halfcheetah-vel or ant-vel"));
+    let kind = match args.next().map(|a| EnvKind::from_str(&a, true)) {
+        None => EnvKind::Navigation,
+        Some(Ok(kind)) => kind,
+        Some(Err(_)) => {
+            eprintln!("usage: rmrl-gts-bench [navigation | halfcheetah-vel | ant-vel] [EPOCHS]\n       rmrl-gts-bench products");
+            std::process::exit(2);
+        }
+    };
     let epochs: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(if kind.is_mujoco() { 2 } else { 5 }).max(1);
     #[cfg(feature = "mujoco")]
     if kind.is_mujoco() {
