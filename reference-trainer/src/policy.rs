@@ -667,6 +667,40 @@ mod tests {
     }
 
     #[test]
+    fn the_batch_passes_equal_their_scalar_formulas_bit_for_bit() {
+        // `any_cpu!` runs these 16 lanes wide where the CPU has AVX-512: the same
+        // operations in the same order must give the same f32 bits as one element
+        // at a time. 37 × 67 elements: rows that are not a multiple of the lanes,
+        // and a 15-element tail.
+        let (rows, cols) = (37, 67);
+        let mut rng = Pcg32::new(9, 4);
+        let mut draw = |k: usize| (0..k).map(|_| (2.0 * rng.next_unit() - 1.0) as f32).collect::<Vec<f32>>();
+        let (x, h, r_h, e, b) = (draw(rows * cols), draw(rows * cols), draw(rows * cols), draw(rows * cols), draw(cols));
+        let col = |i: usize| i % cols;
+        let two = 2.0f32;
+
+        let mut got = x.clone();
+        tanh_of_biased(&mut got, &b);
+        assert!(got.iter().enumerate().all(|(i, &g)| g == Float::tanh(x[i] + b[col(i)])));
+
+        let mut got = x.clone();
+        times_tanh_slope(&mut got, &h);
+        assert!(got.iter().enumerate().all(|(i, &g)| g == x[i] * (1.0 - h[i] * h[i])));
+
+        let mut got = x.clone();
+        r_tanh_of_biased(&mut got, &b, &h);
+        assert!(got.iter().enumerate().all(|(i, &g)| g == (x[i] + b[col(i)]) * (1.0 - h[i] * h[i])));
+
+        let mut got = x.clone();
+        r_delta_of_tanh(&mut got, &h, &r_h, &e);
+        assert!(got.iter().enumerate().all(|(i, &g)| g == x[i] * (1.0 - h[i] * h[i]) - two * e[i] * h[i] * r_h[i]));
+
+        let mut sums = b.clone();
+        Mat::from_vec(rows, cols, x.clone()).add_column_sums(&mut sums);
+        assert!((0..cols).all(|j| sums[j] == (0..rows).fold(b[j], |s, i| s + x[i * cols + j])));
+    }
+
+    #[test]
     fn clamped_log_std_has_no_gradient_or_curvature() {
         let mut c = case(4);
         let ls = c.policy.log_std_offset();
