@@ -2,7 +2,9 @@
 //! everything goes through.
 //!
 //! matrixmultiply takes arbitrary strides, so transposed operands cost nothing:
-//! a `View` is a matrix or its transpose over borrowed data.
+//! a `View` is a matrix or its transpose over borrowed data. f32 products with
+//! 64-column outputs go to `kernel64` instead where the CPU has AVX-512, and
+//! products with a side of at most 4 to vectorised loops (`skinny`).
 
 use crate::kernel64;
 use std::fmt::Debug;
@@ -42,7 +44,7 @@ pub trait Float:
     /// tanh: the library's for f64; for f32 a rational approximation within
     /// 4e-7 of the true value (see `fast_tanh`), 13× faster than `f32::tanh`.
     fn tanh(self) -> Self;
-    /// C ← α·A·B + β·C through matrixmultiply.
+    /// C ← α·A·B + β·C: matrixmultiply's, for f32 after `kernel64` (see `sgemm`).
     ///
     /// # Safety
     /// The strides must address only elements inside the three buffers.
