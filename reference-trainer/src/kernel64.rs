@@ -88,12 +88,13 @@ unsafe fn gemm_avx512(m: usize, k: usize, alpha: f32, a: *const f32, rsa: isize,
     let mut i = 0;
     while i + TILE_ROWS <= m {
         // SAFETY: rows i..i + TILE_ROWS are inside C and A.
-        unsafe { tile::<TILE_ROWS>(k, alpha, a.offset(i as isize * rsa), rsa, csa, b, rsb, beta, c.add(i * WIDTH)) };
+        unsafe { tile::<TILE_ROWS>(k, alpha, a.wrapping_offset(i as isize * rsa), rsa, csa, b, rsb, beta, c.add(i * WIDTH)) };
         i += TILE_ROWS;
     }
-    // SAFETY: as above, for the last m − i rows.
+    // SAFETY: as above, for the last m − i rows. Row i's start is only formed by
+    // wrapping arithmetic: with no rows left (or k = 0) it need not lie in A.
     unsafe {
-        let (a, c) = (a.offset(i as isize * rsa), c.add(i * WIDTH));
+        let (a, c) = (a.wrapping_offset(i as isize * rsa), c.add(i * WIDTH));
         match m - i {
             1 => tile::<1>(k, alpha, a, rsa, csa, b, rsb, beta, c),
             2 => tile::<2>(k, alpha, a, rsa, csa, b, rsb, beta, c),
