@@ -127,10 +127,14 @@ typedef struct RmrlGtsConfig {
   double bin_width;
   // δ ∈ [0, 1].
   double delta;
+  // Expanded by SplitMix64 into the generator's state and stream, so
+  // consecutive seeds (0, 1, 2, …) give independent runs.
   uint64_t seed;
 } RmrlGtsConfig;
 
-// Approach I's regions: T_easy d < m1, T_middle m1 ≤ d < m2, T_difficult the rest.
+// Approach I's regions, intervals of difficulty d: T_easy d < m1, T_middle
+// m1 ≤ d < m2 (up to d_max inclusive once m2 ≥ d_max), T_difficult the rest.
+// A region need not hold a bin centre: draws come from its own bounds.
 typedef struct RmrlGtsRegions {
   double tau_mean;
   double m1;
@@ -209,6 +213,8 @@ int32_t rmrl_gts_epoch(const struct RmrlGtsEngine *engine, uint32_t *epoch);
 
 // Draws epoch `epoch`'s tasks into `tasks`, which holds `capacity` tasks of
 // `dim` doubles each (x then y in 2D); writes the task count to `count`.
+// Each draw picks a bin b of its pool with probability ∝ weight(b)·|b ∩ pool|
+// and a point uniformly inside b ∩ pool (SPEC §2 Draws).
 //
 // # Safety
 // `tasks` NULL or valid for writes of `capacity · dim` doubles; others NULL or valid.
@@ -259,8 +265,11 @@ int32_t rmrl_gts_f_bar(const struct RmrlGtsEngine *engine,
                        size_t capacity,
                        size_t *count);
 
-// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code) and
-// renormalised there: the distribution of a prioritised draw from it.
+// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code):
+// p(b)·|b ∩ region|/|b|, renormalised, where |b ∩ region| is the length or
+// area of the part of bin b whose difficulty lies in the region. That is the
+// distribution over bins of a prioritised draw from the region (uniform over
+// its measure when it holds no p-mass; all 0 for a region of zero measure).
 //
 // # Safety
 // See `per_bin`.

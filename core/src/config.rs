@@ -186,13 +186,14 @@ impl Config {
     }
 }
 
-/// ⌈(hi − lo) / w⌉ bins, forgiving the rounding of the division so that
-/// [0, 3] with w = 0.1 is 30 bins, not 31. Saturates instead of overflowing.
+/// n = ⌈(hi − lo)/w − ε⌉ bins (SPEC §2 Edges, the ε of [`crate::space`]'s
+/// edge rule), so that [0, 3] with w = 0.1 is 30 bins, not 31. Saturates
+/// instead of overflowing.
 pub(crate) fn bins_per_axis(lo: f64, hi: f64, width: f64) -> usize {
     let ratio = (hi - lo) / width;
     if !(ratio < (MAX_BINS_PER_AXIS + 1) as f64) {
         return usize::MAX;
     }
-    let n = libm::ceil(ratio * (1.0 - 1e-12));
+    let n = libm::ceil(ratio - crate::space::EDGE_EPSILON);
     (n as usize).max(1)
 }

@@ -1,42 +1,12 @@
 //! The engine: one value holding the whole curriculum state (SPEC §3, §6).
 
-use crate::rng::{Pcg32, UNIT};
+use crate::pool::{Cover, Masses, Part, Shape, Weighting};
+use crate::rng::Pcg32;
 use crate::schedule::{Region, Regions, Schedule};
 use crate::scores::ScoreTable;
 use crate::space::Space;
-use crate::{Config, Error, MAX_BINS_PER_AXIS, MAX_TASKS, Point, Strategy};
+use crate::{Config, Error, MAX_TASKS, Point, SpaceKind, Strategy};
 use heapless::Vec;
-
-/// How a draw weighs the bins of its pool.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Weighting {
-    /// By bin length/area: uniform over the pool.
-    Area,
-    /// By p(τ) restricted to the pool (area when the pool's p-mass is 0).
-    Priority,
-}
-
-/// The bins one draw may come from: a region (or the whole box), optionally
-/// one side of 0 (symmetric 1D T_middle), and how they are weighed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Pool {
-    region: Option<Region>,
-    positive_side: Option<bool>,
-    weighting: Weighting,
-}
-
-impl Pool {
-    const WHOLE_BOX: Pool = Pool { region: None, positive_side: None, weighting: Weighting::Area };
-
-    /// Whether a bin of `region`, on the positive side of 0 or not, is in the pool.
-    fn contains(&self, region: Region, positive: bool) -> bool {
-        self.region.is_none_or(|r| r == region) && self.positive_side.is_none_or(|s| s == positive)
-    }
-
-    const fn of(region: Region, weighting: Weighting) -> Pool {
-        Pool { region: Some(region), positive_side: None, weighting }
-    }
-}
 
 /// The curriculum engine. A plain value of fixed size: no heap, no handles.
 ///
@@ -55,9 +25,6 @@ pub struct Engine {
     pub(crate) tasks: Vec<Point, MAX_TASKS>,
 }
 
-/// The stream of the engine's PCG32, fixed so that a seed alone names a run.
-pub(crate) const RNG_STREAM: u64 = 0x524d_524c_4754_53; // "RMRLGTS"
-
 impl Engine {
     /// A fresh engine, ready for `next_tasks(0)`.
     pub fn new(config: Config) -> Result<Self, Error> {
@@ -66,7 +33,7 @@ impl Engine {
         Ok(Engine {
             config,
             space,
-            rng: Pcg32::new(config.seed, RNG_STREAM),
+            rng: Pcg32::from_seed_u64(config.seed),
             epoch: 0,
             awaiting_record: false,
             schedule: None,
@@ -164,14 +131,17 @@ impl Engine {
         self.schedule.map(|s| s.tau_mean()).ok_or(Error::NoRegions)
     }
 
-    /// The region a bin belongs to now. Until the schedule exists, and always
-    /// for strategies without Approach I, the whole box is T_easy.
-    pub fn region_of_bin(&self, b: usize) -> Region {
-        classify(self.active_regions(), self.space.bin_difficulty(b))
+
+    /// The region a task lies in now, by its difficulty. Until the schedule
+    /// exists, and always for strategies without Approach I, the whole box is T_easy.
+    pub fn region_of(&self, task: Point) -> Region {
+        self.region_bounds().classify(self.space.difficulty(task))
     }
 
-    fn active_regions(&self) -> Option<Regions> {
-        self.config.strategy.restricts_regions().then(|| self.regions().ok()).flatten()
+    /// The regions in force; without Approach I, m1 = m2 = ∞ so everything is T_easy.
+    fn region_bounds(&self) -> Regions {
+        let active = self.config.strategy.restricts_regions().then(|| self.regions().ok()).flatten();
+        active.unwrap_or(Regions { m1: f64::INFINITY, m2: f64::INFINITY, expansions: 0, d_max: f64::INFINITY })
     }
 
     /// Per-bin f (epoch-weighted score, spline-filled), bin order `iy·nx + ix`.
@@ -184,18 +154,24 @@ impl Engine {
         &self.table.f_bar[..self.space.bin_count()]
     }
 
-    /// p restricted to `region` and renormalised there (`None`: the whole box),
-    /// exactly the distribution a prioritised draw from that region uses.
-    /// Bins outside the region get 0. Returns the number of bins written.
+    /// The distribution over bins of a prioritised draw from `region` (`None`:
+    /// the whole box): p(b)·|b ∩ R|/|b|, renormalised (SPEC §2 Draws). When
+    /// the region holds no p-mass the draw is uniform over its measure, and so
+    /// is this answer; a region of zero measure gets 0 everywhere. Returns the
+    /// number of bins written.
     pub fn probabilities(&self, region: Option<Region>, out: &mut [f64]) -> Result<usize, Error> {
         let n = self.space.bin_count();
         let out = out.get_mut(..n).ok_or(Error::BufferTooSmall)?;
-        let classes = self.classes();
-        let pool = Pool { region, positive_side: None, weighting: Weighting::Priority };
-        let (weighting, total) = self.weightings_and_masses(&[pool], &classes)[0];
-        for (b, ix, iy) in classes.bins() {
-            let w = self.weight(pool, weighting, &classes, b, ix, iy);
-            out[b] = if total > 0.0 { w / total } else { 0.0 };
+        let part = region.map_or(Part::Whole, Part::Region);
+        let cover = Cover::new(&self.space, Shape::of(&self.space, self.region_bounds(), part));
+        let masses = cover.masses(&self.table.p);
+        let (weighting, total) = masses.resolve(Weighting::Priority);
+        out.fill(0.0);
+        if total > 0.0 {
+            cover.sweep(|b, ix, iy| {
+                out[b] = cover.weight(weighting, &self.table.p, b, ix, iy) / total;
+                true
+            });
         }
         Ok(n)
     }
@@ -211,246 +187,121 @@ impl Engine {
             }
             return;
         }
-        let classes = self.classes();
-        // heapless Vecs: only the n slots in use are written, nothing is zeroed.
+        let regions = self.region_bounds();
+        let parts = self.parts();
+        // At most three parts: T_easy and T_middle, whose symmetric 1D sides are two.
+        let covers: Vec<(Cover, Masses), 3> = parts
+            .iter()
+            .map(|&part| {
+                let cover = Cover::new(&self.space, Shape::of(&self.space, regions, part));
+                let masses = cover.masses(&self.table.p);
+                (cover, masses)
+            })
+            .collect();
         let mut pools: Vec<Pool, MAX_TASKS> = Vec::new();
-        let _ = pools.resize(n, Pool::WHOLE_BOX);
-        self.assign_pools(&classes, &mut pools);
-        // One sort of keys (pool index, unit draw, slot) groups each pool's draws in
+        let _ = pools.resize(n, Pool { part: 0, weighting: Weighting::Area });
+        let covers = if self.assign_pools(&covers, &mut pools) {
+            covers
+        } else {
+            // No region has measure: only a degenerate box gets here. Draw from it whole.
+            let cover = Cover::new(&self.space, Shape::of(&self.space, regions, Part::Whole));
+            let masses = cover.masses(&self.table.p);
+            pools.fill(Pool { part: 0, weighting: Weighting::Area });
+            core::iter::once((cover, masses)).collect()
+        };
+        // One sort of keys (pool, unit draw, slot) groups each pool's draws in
         // increasing order, so a single sweep per pool places all of them.
-        let mut distinct: Vec<Pool, 8> = Vec::new();
         let mut keys: Vec<u64, MAX_TASKS> = Vec::new();
-        let mut index = 0;
-        for (slot, &pool) in pools.iter().enumerate() {
-            // Equal pools mostly come in runs: look the pool up only when it changes.
-            if distinct.get(index) != Some(&pool) {
-                index = distinct.iter().position(|&p| p == pool).unwrap_or_else(|| {
-                    // At most four distinct pools exist (RmrlGts: easy ×2, middle sides ×2).
-                    let _ = distinct.push(pool);
-                    distinct.len() - 1
-                });
-            }
-            let _ = keys.push((index as u64) << 61 | self.rng.next_bits53() << 8 | slot as u64);
+        for (slot, pool) in pools.iter().enumerate() {
+            let _ = keys.push(pool.index() << 61 | self.rng.next_bits53() << 8 | slot as u64);
         }
         keys.sort_unstable();
-        let weightings = self.weightings_and_masses(&distinct, &classes);
         let mut bins = [0u16; MAX_TASKS];
         for run in keys.chunk_by(|a, b| a >> 61 == b >> 61) {
-            let index = (run[0] >> 61) as usize;
-            self.choose_bins(distinct[index], weightings[index], &classes, run, &mut bins);
+            let pool = pools[(run[0] & 0xff) as usize];
+            let (cover, masses) = &covers[pool.part as usize];
+            cover.choose_bins(masses.resolve(pool.weighting), &self.table.p, run, &mut bins);
         }
-        for &bin in &bins[..n] {
-            let (ux, uy) = (self.rng.next_unit(), if self.space.dim() == 2 { self.rng.next_unit() } else { 0.0 });
-            let _ = self.tasks.push(self.space.point_in(bin as usize, ux, uy));
+        for (&bin, pool) in bins[..n].iter().zip(&pools) {
+            let task = covers[pool.part as usize].0.point_in(&self.space, bin as usize, &mut self.rng);
+            let _ = self.tasks.push(task);
         }
     }
 
-    /// Which pool each of the epoch's draws comes from (SPEC §3's table).
-    fn assign_pools(&mut self, classes: &Classes, pools: &mut [Pool]) {
+    /// The parts of the box this epoch's draws can come from (SPEC §3's table).
+    fn parts(&self) -> Vec<Part, 3> {
+        let mut parts = Vec::new();
+        if self.config.strategy.restricts_regions() {
+            let _ = parts.push(Part::Region(Region::Easy));
+            if self.space.kind == SpaceKind::Symmetric1D {
+                let _ = parts.push(Part::MiddleSide { positive: true });
+                let _ = parts.push(Part::MiddleSide { positive: false });
+            } else {
+                let _ = parts.push(Part::Region(Region::Middle));
+            }
+        } else {
+            let _ = parts.push(Part::Whole);
+        }
+        parts
+    }
+
+    /// Which part and weighting each of the epoch's draws uses (SPEC §3's
+    /// quotas); `covers` are the parts of [`Engine::parts`]. False if no part
+    /// has measure.
+    fn assign_pools(&mut self, covers: &[(Cover, Masses)], pools: &mut [Pool]) -> bool {
         let n = pools.len();
         let delta = self.config.delta;
-        let easy_quota = n / 2;
+        let has = |part: usize| covers.get(part).is_some_and(|(_, m)| m.area > 0.0);
         match self.config.strategy {
-            Strategy::Uniform => pools.fill(Pool::WHOLE_BOX),
+            Strategy::Uniform => pools.fill(Pool { part: 0, weighting: Weighting::Area }),
             Strategy::Approach2 => {
                 for pool in pools.iter_mut() {
                     let weighting = if self.rng.next_unit() < delta { Weighting::Area } else { Weighting::Priority };
-                    *pool = Pool { weighting, ..Pool::WHOLE_BOX };
+                    *pool = Pool { part: 0, weighting };
                 }
             }
             Strategy::Approach1 | Strategy::RmrlGts => {
                 let approach2 = self.config.strategy == Strategy::RmrlGts;
-                let (has_easy, has_middle) = (classes.has(Region::Easy), classes.has(Region::Middle));
-                let easy_quota = match (has_easy, has_middle) {
-                    (true, true) => easy_quota,
+                let (sides, (positive, negative)) = (covers.len() == 3, (has(1), has(2)));
+                let easy_quota = match (has(0), positive || negative) {
+                    (true, true) => n / 2,
                     (true, false) => n,
                     (false, true) => 0,
-                    (false, false) => {
-                        // A box too small for its regions to hold a bin centre.
-                        pools.fill(Pool::WHOLE_BOX);
-                        return;
-                    }
+                    (false, false) => return false,
                 };
                 for pool in &mut pools[..easy_quota] {
                     let mixed = approach2 && self.rng.next_unit() >= delta;
-                    *pool = Pool::of(Region::Easy, if mixed { Weighting::Priority } else { Weighting::Area });
+                    *pool = Pool { part: 0, weighting: if mixed { Weighting::Priority } else { Weighting::Area } };
                 }
-                let middle = Pool::of(Region::Middle, if approach2 { Weighting::Priority } else { Weighting::Area });
-                let rest = &mut pools[easy_quota..];
-                rest.fill(middle);
-                if self.space.kind == crate::SpaceKind::Symmetric1D {
-                    self.split_sides(classes, middle, rest);
-                }
-            }
-        }
-    }
-
-    /// Splits symmetric 1D T_middle draws equally between the two sides of 0;
-    /// an odd one out goes to a side chosen by a fair coin, an empty side's share to the other.
-    fn split_sides(&mut self, classes: &Classes, middle: Pool, pools: &mut [Pool]) {
-        let (pos, neg) = (classes.has_side(Region::Middle, true), classes.has_side(Region::Middle, false));
-        let q = pools.len();
-        let positive = match (pos, neg) {
-            (true, true) => q / 2 + if q % 2 == 1 && self.rng.next_unit() < 0.5 { 1 } else { 0 },
-            (true, false) => q,
-            _ => 0,
-        };
-        for (i, pool) in pools.iter_mut().enumerate() {
-            *pool = Pool { positive_side: Some(i < positive), ..middle };
-        }
-    }
-
-    /// Places a pool's draws, given as sorted keys (see `draw`), by one sweep
-    /// over the cumulative weights.
-    fn choose_bins(
-        &self,
-        pool: Pool,
-        (weighting, total): (Weighting, f64),
-        classes: &Classes,
-        keys: &[u64],
-        bins: &mut [u16; MAX_TASKS],
-    ) {
-        let unit = |key: u64| ((key >> 8) & ((1 << 53) - 1)) as f64 * UNIT;
-        let slot = |key: u64| (key & 0xff) as usize;
-        let mut cumulative = 0.0;
-        let mut next = 0;
-        let mut last = 0;
-        for (b, ix, iy) in classes.bins() {
-            let w = self.weight(pool, weighting, classes, b, ix, iy);
-            if w <= 0.0 {
-                continue;
-            }
-            cumulative += w;
-            last = b as u16;
-            while next < keys.len() && unit(keys[next]) * total < cumulative {
-                bins[slot(keys[next])] = last;
-                next += 1;
-            }
-            if next == keys.len() {
-                return;
-            }
-        }
-        // Rounding can leave a draw at the very top of the range: it belongs to the last bin.
-        for &key in &keys[next..] {
-            bins[slot(key)] = last;
-        }
-    }
-
-    /// For each pool, the weighting its draws really use and its total weight
-    /// under it, from one sweep over the bins: priority falls back to area
-    /// when the pool holds no p-mass (SPEC §5).
-    fn weightings_and_masses(&self, pools: &[Pool], classes: &Classes) -> Vec<(Weighting, f64), 8> {
-        // Area and p-mass per (region, side) bucket, then each pool sums its buckets.
-        let (mut area, mut priority) = ([[0.0; 2]; 3], [[0.0; 2]; 3]);
-        for (b, ix, iy) in classes.bins() {
-            let (r, s) = (classes.region(ix, iy) as usize, (classes.centres[ix] >= 0.0) as usize);
-            area[r][s] += classes.area(ix, iy);
-            priority[r][s] += self.table.p[b];
-        }
-        let bucket_sum = |pool: &Pool, mass: &[[f64; 2]; 3]| -> f64 {
-            let mut total = 0.0;
-            for region in [Region::Easy, Region::Middle, Region::Difficult] {
-                for positive in [false, true] {
-                    if pool.contains(region, positive) {
-                        total += mass[region as usize][positive as usize];
-                    }
+                let weighting = if approach2 { Weighting::Priority } else { Weighting::Area };
+                let middle = &mut pools[easy_quota..];
+                // Symmetric 1D: T_middle's draws split equally between the sides of 0, an odd
+                // one out to a side chosen by a fair coin, an empty side's share to the other.
+                let q = middle.len();
+                let on_positive = match (sides, positive, negative) {
+                    (false, _, _) | (true, true, false) => q,
+                    (true, false, _) => 0,
+                    (true, true, true) => q / 2 + usize::from(q % 2 == 1 && self.rng.next_unit() < 0.5),
+                };
+                for (i, pool) in middle.iter_mut().enumerate() {
+                    *pool = Pool { part: if i < on_positive { 1 } else { 2 }, weighting };
                 }
             }
-            total
-        };
-        pools
-            .iter()
-            .map(|pool| match pool.weighting {
-                Weighting::Priority if bucket_sum(pool, &priority) > 0.0 => {
-                    (Weighting::Priority, bucket_sum(pool, &priority))
-                }
-                _ => (Weighting::Area, bucket_sum(pool, &area)),
-            })
-            .collect()
-    }
-
-    /// Bin `b` = (ix, iy)'s weight in `pool`.
-    fn weight(&self, pool: Pool, weighting: Weighting, classes: &Classes, b: usize, ix: usize, iy: usize) -> f64 {
-        match (pool.contains(classes.region(ix, iy), classes.centres[ix] >= 0.0), weighting) {
-            (false, _) => 0.0,
-            (true, Weighting::Area) => classes.area(ix, iy),
-            (true, Weighting::Priority) => self.table.p[b],
         }
-    }
-    fn classes(&self) -> Classes {
-        Classes::new(&self.space, self.active_regions())
+        true
     }
 }
 
-fn classify(regions: Option<Regions>, difficulty: f64) -> Region {
-    regions.map_or(Region::Easy, |r| r.classify(difficulty))
+/// One draw's pool: a part of the box (an index into the epoch's parts) and its weighting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Pool {
+    part: u8,
+    weighting: Weighting,
 }
 
-/// The regions in force and the per-axis geometry, gathered once per call that
-/// needs them so that sweeps over the bins do no division and no allocation-size copy.
-struct Classes {
-    /// The regions; without Approach I, m1 = m2 = ∞ so every bin is T_easy.
-    regions: Regions,
-    /// Per axis bin: its centre's difficulty along that axis alone, so that a
-    /// bin's difficulty is max(x entry, y entry): max(|x|, |y|) in 2D, and in
-    /// 1D the x entry (the single y entry is −∞).
-    difficulty_x: [f64; MAX_BINS_PER_AXIS],
-    difficulty_y: [f64; MAX_BINS_PER_AXIS],
-    /// Per axis bin: extent, so that a bin's area is x entry × y entry (1D: y entry 1).
-    extent_x: [f64; MAX_BINS_PER_AXIS],
-    extent_y: [f64; MAX_BINS_PER_AXIS],
-    centres: [f64; MAX_BINS_PER_AXIS],
-    nx: usize,
-    ny: usize,
-}
-
-impl Classes {
-    fn new(space: &Space, regions: Option<Regions>) -> Self {
-        let (nx, ny) = space.shape();
-        let everything_easy = Regions { m1: f64::INFINITY, m2: f64::INFINITY, expansions: 0, d_max: f64::INFINITY };
-        let mut c = Classes {
-            regions: regions.unwrap_or(everything_easy),
-            difficulty_x: [0.0; MAX_BINS_PER_AXIS],
-            difficulty_y: [f64::NEG_INFINITY; MAX_BINS_PER_AXIS],
-            extent_x: [0.0; MAX_BINS_PER_AXIS],
-            extent_y: [1.0; MAX_BINS_PER_AXIS],
-            centres: [0.0; MAX_BINS_PER_AXIS],
-            nx,
-            ny,
-        };
-        for k in 0..nx {
-            c.centres[k] = space.axis_centre(k);
-            c.extent_x[k] = space.axis_extent(k);
-            c.difficulty_x[k] = space.difficulty([c.centres[k], 0.0]);
-        }
-        if ny > 1 {
-            c.difficulty_y = c.difficulty_x;
-            c.extent_y = c.extent_x;
-        }
-        c
-    }
-
-    /// The region of bin (ix, iy).
-    fn region(&self, ix: usize, iy: usize) -> Region {
-        self.regions.classify(self.difficulty_x[ix].max(self.difficulty_y[iy]))
-    }
-
-    /// The length (1D) or area (2D) of bin (ix, iy).
-    fn area(&self, ix: usize, iy: usize) -> f64 {
-        self.extent_x[ix] * self.extent_y[iy]
-    }
-
-    /// Every bin as (b, ix, iy), row by row.
-    fn bins(&self) -> impl Iterator<Item = (usize, usize, usize)> + use<> {
-        let (nx, ny) = (self.nx, self.ny);
-        (0..ny).flat_map(move |iy| (0..nx).map(move |ix| (iy * nx + ix, ix, iy)))
-    }
-
-    fn has(&self, r: Region) -> bool {
-        self.bins().any(|(_, ix, iy)| self.region(ix, iy) == r)
-    }
-
-    fn has_side(&self, r: Region, positive: bool) -> bool {
-        self.bins().any(|(_, ix, iy)| self.region(ix, iy) == r && (self.centres[ix] >= 0.0) == positive)
+impl Pool {
+    /// A small integer naming the pool, the top three bits of a draw key.
+    fn index(self) -> u64 {
+        u64::from(self.part) << 1 | u64::from(self.weighting == Weighting::Priority)
     }
 }

@@ -31,6 +31,7 @@
 mod config;
 mod engine;
 mod error;
+mod pool;
 mod rng;
 mod schedule;
 mod scores;

@@ -54,14 +54,18 @@ impl ScoreTable {
         self.normalise(n);
     }
 
+    /// f̄ = (f − min f) / (max f − min f), dividing so that the maximum's f̄ is
+    /// exactly 1 (its p exactly 0); f̄ = 0 everywhere when the range is within
+    /// [`FLAT_RANGE`] of the scale of f, so rounding noise is never stretched
+    /// into a full [0, 1] range (SPEC §5). p = (1 − f̄) / Σ(1 − f̄).
     fn normalise(&mut self, n: usize) {
         let f = &self.f[..n];
         let (lo, hi) = f.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
         let range = hi - lo;
-        let inv_range = if range > 0.0 { 1.0 / range } else { 0.0 };
+        let flat = !(range > FLAT_RANGE * lo.abs().max(hi.abs()).max(1.0));
         for (f_bar, f) in self.f_bar[..n].iter_mut().zip(&self.f[..n]) {
-            // Clamped: (f − lo)·(1/range) may round a hair above 1 at the maximum.
-            *f_bar = ((f - lo) * inv_range).min(1.0);
+            // f ≤ hi and rounding is monotone, so the quotient never exceeds 1.
+            *f_bar = if flat { 0.0 } else { (f - lo) / range };
         }
         // Σ(1 − f̄) ≥ 1: the bin holding the minimum contributes 1.
         let mass: f64 = self.f_bar[..n].iter().map(|v| 1.0 - v).sum();
@@ -71,6 +75,10 @@ impl ScoreTable {
         }
     }
 }
+
+/// The relative range below which f counts as constant: max f − min f ≤
+/// 1e-12·max(1, max|f|) gives f̄ = 0 (SPEC §5).
+pub const FLAT_RANGE: f64 = 1e-12;
 
 /// c_i of Eq. (method2-2) in the chosen mode.
 fn epoch_weight(mode: WeightMode, epoch: u32) -> f64 {

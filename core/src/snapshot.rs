@@ -11,8 +11,11 @@ use crate::space::Space;
 use crate::{Config, Error, MAX_BINS, MAX_TASKS, SpaceKind, Strategy, WeightMode};
 
 const MAGIC: [u8; 8] = *b"RMRLGTS\0";
-/// The snapshot format version this build writes and reads.
-pub const SNAPSHOT_VERSION: u32 = 1;
+/// The snapshot format version this build writes and reads. Version 2 is
+/// engine v2 (SplitMix64 seeding, regions as intervals of difficulty): a
+/// version-1 engine would go on with other draws than it began with, so its
+/// snapshots are refused with [`Error::SnapshotVersion`].
+pub const SNAPSHOT_VERSION: u32 = 2;
 
 const HEADER_LEN: usize = 8 + 4 + 4 + 4 * 8 + 3 * 4 + 8 + 2 * 8 + 4 + 1 + 1 + 8 + 4 + 4;
 const TASK_LEN: usize = 16;

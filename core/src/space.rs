@@ -3,6 +3,11 @@
 use crate::config::{SpaceKind, bins_per_axis};
 use crate::{Config, Point};
 
+/// A coordinate within this many bin widths below a bin edge counts as on it
+/// (SPEC §2 Edges), so that a decimal grid point such as 0.3 with w = 0.1 lands
+/// in the bin that starts at 0.3 although (0.3 − 0)/0.1 rounds to 2.9999999999999996.
+pub(crate) const EDGE_EPSILON: f64 = 1e-9;
+
 /// The binned task box. Bin `b = iy * nx + ix`; 1D spaces have `ny = 1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Space {
@@ -77,10 +82,17 @@ impl Space {
         0.5 * (a + b)
     }
 
-    /// The axis bin holding coordinate `x` (assumed inside the box).
-    fn axis_bin(&self, x: f64) -> usize {
+    /// The axis bin holding coordinate `x` (assumed inside the box):
+    /// k = ⌊(x − lo)/w + ε⌋ clamped to [0, n − 1], SPEC §2's one rule for edges.
+    pub(crate) fn axis_bin(&self, x: f64) -> usize {
         // x ≥ lo, so truncation is floor; the float-to-int cast saturates.
-        (((x - self.lo) / self.width) as usize).min(self.per_axis - 1)
+        (((x - self.lo) / self.width + EDGE_EPSILON) as usize).min(self.per_axis - 1)
+    }
+
+    /// The length of axis bin `k`'s part inside [a, b] (0 when they do not meet).
+    pub(crate) fn axis_overlap(&self, k: usize, (a, b): (f64, f64)) -> f64 {
+        let (start, end) = self.axis_interval(k);
+        (end.min(b) - start.max(a)).max(0.0)
     }
 
     /// (ix, iy) of bin `b`.
@@ -124,19 +136,6 @@ impl Space {
         match self.kind {
             SpaceKind::Symmetric2D => self.axis_bin(p[1]) * self.per_axis + self.axis_bin(p[0]),
             _ => self.axis_bin(p[0]),
-        }
-    }
-
-    /// A point uniform inside bin `b`, from one unit draw per axis.
-    pub(crate) fn point_in(&self, b: usize, ux: f64, uy: f64) -> Point {
-        let (ix, iy) = self.split(b);
-        let at = |k, u: f64| {
-            let (a, b) = self.axis_interval(k);
-            a + u * (b - a)
-        };
-        match self.kind {
-            SpaceKind::Symmetric2D => [at(ix, ux), at(iy, uy)],
-            _ => [at(ix, ux), 0.0],
         }
     }
 

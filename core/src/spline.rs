@@ -76,7 +76,7 @@ impl Knots {
             if i1 == i0 + 1 {
                 continue;
             }
-            let segment = Segment::new(self.x[j], self.x[j + 1], self.h[j], self.inv_h[j], y[j], y[j + 1], m[j], m[j + 1]);
+            let segment = Segment::new(self.x[j], self.h[j], self.inv_h[j], (y[j], y[j + 1]), (m[j], m[j + 1]));
             for (v, &x) in values[i0 + 1..i1].iter_mut().zip(&xs[i0 + 1..i1]) {
                 *v = segment.at(x);
             }
@@ -105,30 +105,27 @@ impl Knots {
     }
 }
 
-/// The cubic on one knot interval [x0, x1] in the form
-/// S(t) = A·a³ + B·b³ + C·a + D·b with a = x1 − t, b = t − x0:
-/// A = M0/6h, B = M1/6h, C = (y0 − M0h²/6)/h, D = (y1 − M1h²/6)/h.
+/// The cubic on one knot interval [x0, x1], written about its left knot:
+/// S(t) = y0 + b·(B + b·(C + b·D)) with b = t − x0 and
+/// B = (y1 − y0)/h − h(2M0 + M1)/6, C = M0/2, D = (M1 − M0)/6h.
+/// On constant data the slope and every M are exactly 0, so S is exactly y0
+/// (SPEC §5): no rounding is left for min-max normalisation to stretch.
 struct Segment {
     x0: f64,
-    x1: f64,
-    coefficients: [f64; 4],
+    y0: f64,
+    coefficients: [f64; 3],
 }
 
 impl Segment {
-    #[allow(clippy::too_many_arguments)]
-    fn new(x0: f64, x1: f64, h: f64, inv_h: f64, y0: f64, y1: f64, m0: f64, m1: f64) -> Self {
-        let sixth_h2 = h * h / 6.0;
-        Segment {
-            x0,
-            x1,
-            coefficients: [m0 * inv_h / 6.0, m1 * inv_h / 6.0, (y0 - m0 * sixth_h2) * inv_h, (y1 - m1 * sixth_h2) * inv_h],
-        }
+    fn new(x0: f64, h: f64, inv_h: f64, (y0, y1): (f64, f64), (m0, m1): (f64, f64)) -> Self {
+        let slope = (y1 - y0) * inv_h;
+        Segment { x0, y0, coefficients: [slope - h * (2.0 * m0 + m1) / 6.0, 0.5 * m0, (m1 - m0) * inv_h / 6.0] }
     }
 
     fn at(&self, t: f64) -> f64 {
-        let (a, b) = (self.x1 - t, t - self.x0);
-        let [ca, cb, cc, cd] = self.coefficients;
-        ca * a * a * a + cb * b * b * b + cc * a + cd * b
+        let b = t - self.x0;
+        let [cb, cc, cd] = self.coefficients;
+        self.y0 + b * (cb + b * (cc + b * cd))
     }
 }
 
@@ -187,6 +184,21 @@ mod tests {
         let xs = [0.0, 1.0, 2.0];
         assert_eq!(&filled(&xs, &[0.0, -4.0, 0.0], &[false, true, false])[..3], &[-4.0, -4.0, -4.0]);
         assert_eq!(&filled(&xs, &[1.0, 2.0, 3.0], &[false; 3])[..3], &[1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn constant_data_gives_exactly_that_constant() {
+        // Uneven knots over decimal centres: every filled value must be the constant
+        // bit for bit, or min-max normalisation stretches the ulp into [0, 1].
+        let xs: [f64; 16] = core::array::from_fn(|i| -0.75 + 0.1 * i as f64);
+        for known in [[0usize, 9, 0, 0], [0, 2, 7, 15], [1, 3, 4, 12]] {
+            let mask: [bool; 16] = core::array::from_fn(|i| known.contains(&i));
+            for c in [0.1, -123.456, 1e-300, 7.0e12] {
+                let values: [f64; 16] = core::array::from_fn(|i| if mask[i] { c } else { f64::NAN });
+                let v = filled(&xs, &values, &mask);
+                assert!(v.iter().all(|&x| x.to_bits() == c.to_bits()), "{c}: {v:?}");
+            }
+        }
     }
 
     #[test]

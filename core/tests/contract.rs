@@ -3,7 +3,9 @@
 mod common;
 use common::*;
 use proptest::prelude::*;
-use rmrl_gts_core::{Config, Engine, Error, MAX_BINS_PER_AXIS, MAX_TASKS, Point, Region, SpaceKind, Strategy, WeightMode};
+use rmrl_gts_core::{
+    Config, Engine, Error, MAX_BINS_PER_AXIS, MAX_TASKS, Point, Region, SNAPSHOT_VERSION, SpaceKind, Strategy, WeightMode,
+};
 
 #[test]
 fn invalid_configs_each_have_their_own_error() {
@@ -95,9 +97,14 @@ fn corrupted_snapshots_are_refused() {
         bad[at] ^= 0x40;
         assert!(Engine::restore(&bad).is_err(), "flip at byte {at} accepted");
     }
-    let mut future = good.clone();
-    future[8] = 2;
-    assert_eq!(Engine::restore(&future).err(), Some(Error::SnapshotVersion));
+    // Another format version is refused with its own status, before the checksum is read:
+    // a version-1 snapshot (engine v1's draws) and a future one alike.
+    assert_eq!(SNAPSHOT_VERSION, 2);
+    for version in [1u32, 3] {
+        let mut other = good.clone();
+        other[8..12].copy_from_slice(&version.to_le_bytes());
+        assert_eq!(Engine::restore(&other).err(), Some(Error::SnapshotVersion), "version {version}");
+    }
 }
 
 #[test]
@@ -164,8 +171,10 @@ proptest! {
                 e.probabilities(region, &mut p).unwrap();
                 prop_assert!(p.iter().all(|x| x.is_finite() && *x >= 0.0));
                 let sum: f64 = p.iter().sum();
-                let occupied = (0..p.len()).any(|b| region.is_none_or(|r| e.region_of_bin(b) == r));
-                prop_assert!(!occupied || (sum - 1.0).abs() < 1e-9, "region {:?} sums to {}", region, sum);
+                // A region with a bin centre in it has measure; one of zero measure gets all zeros.
+                let occupied = (0..p.len()).any(|b| region.is_none_or(|r| e.region_of(e.space().centre(b)) == r));
+                prop_assert!(sum == 0.0 || (sum - 1.0).abs() < 1e-9, "region {:?} sums to {}", region, sum);
+                prop_assert!(!occupied || sum > 0.0, "region {:?} holds a bin centre but no mass", region);
             }
             prop_assert!(e.f().iter().chain(e.f_bar()).all(|x| x.is_finite()));
             prop_assert!(e.f_bar().iter().all(|x| (0.0..=1.0).contains(x)));

@@ -55,26 +55,78 @@ fn bin_counts(engines: &mut [Engine], epoch: u32, slots: std::ops::Range<usize>)
     counts
 }
 
-fn area_distribution(engine: &Engine, region: Option<Region>) -> Vec<f64> {
-    let space = engine.space();
-    let w: Vec<f64> = (0..space.bin_count())
-        .map(|b| {
-            let inside = region.is_none_or(|r| engine.region_of_bin(b) == r);
-            if inside { bin_length(engine, b) } else { 0.0 }
-        })
-        .collect();
+/// The difficulty interval [a, b) of `region` under the engine's regions
+/// (`None`: the whole box), as SPEC §2–4 define it: T_middle takes d_max once
+/// m2 ≥ d_max, and without regions the whole box is T_easy.
+fn difficulty_interval(engine: &Engine, region: Option<Region>) -> (f64, f64) {
+    let inf = f64::INFINITY;
+    let d_max = engine.space().difficulty_range().1;
+    match (region, engine.regions()) {
+        (None, _) | (Some(Region::Easy), Err(_)) => (-inf, inf),
+        (Some(_), Err(_)) => (inf, inf),
+        (Some(Region::Easy), Ok(r)) => (-inf, r.m1),
+        (Some(Region::Middle), Ok(r)) => (r.m1, if r.m2 >= d_max { inf } else { r.m2 }),
+        (Some(Region::Difficult), Ok(r)) => (if r.m2 >= d_max { inf } else { r.m2 }, inf),
+    }
+}
+
+/// [start, end) of bin k of an axis, from the config as SPEC §2 states it.
+fn axis_bin(engine: &Engine, k: usize, n: usize) -> (f64, f64) {
+    let c = engine.config();
+    let start = c.tau_min + k as f64 * c.bin_width;
+    (start, if k + 1 == n { c.tau_max } else { c.tau_min + (k + 1) as f64 * c.bin_width })
+}
+
+fn overlap((a, b): (f64, f64), (c, d): (f64, f64)) -> f64 {
+    (b.min(d) - a.max(c)).max(0.0)
+}
+
+/// |b ∩ {a ≤ d(τ) < b}|, restricted to x ≥ 0 or x < 0 by `side`: an independent
+/// model of the pool geometry (intervals in 1D, square shells in 2D).
+fn pool_measure(engine: &Engine, b: usize, (lo, hi): (f64, f64), side: Option<bool>) -> f64 {
+    let s = engine.space();
+    let (nx, ny) = s.shape();
+    let bx = axis_bin(engine, b % nx, nx);
+    let bx = match side {
+        None => bx,
+        Some(true) => (bx.0.max(0.0), bx.1.max(0.0)),
+        Some(false) => (bx.0.min(0.0), bx.1.min(0.0)),
+    };
+    match engine.config().kind {
+        SpaceKind::OneSided1D => overlap(bx, (lo, hi)),
+        SpaceKind::Symmetric1D => overlap(bx, (lo.max(0.0), hi)) + overlap(bx, (-hi, -lo.max(0.0))),
+        SpaceKind::Symmetric2D => {
+            let by = axis_bin(engine, b / nx, ny);
+            let square = |r: f64| {
+                let r = r.clamp(0.0, 1e300);
+                overlap(bx, (-r, r)) * overlap(by, (-r, r))
+            };
+            square(hi) - square(lo)
+        }
+    }
+}
+
+fn normalised(w: Vec<f64>) -> Vec<f64> {
     let total: f64 = w.iter().sum();
     w.into_iter().map(|x| x / total).collect()
 }
 
-/// The bin's measure, from its bounds as the engine's own bin lookup sees them.
-fn bin_length(engine: &Engine, b: usize) -> f64 {
-    let s = engine.space();
-    let (nx, ny) = s.shape();
-    let c = engine.config();
-    let w = c.bin_width;
-    let extent = |k: usize, n: usize| if k + 1 == n { c.tau_max - (c.tau_min + k as f64 * w) } else { w };
-    extent(b % nx, nx) * if ny > 1 { extent(b / nx, ny) } else { 1.0 }
+/// The uniform draw's law over bins: ∝ |b ∩ pool|.
+fn area_distribution(engine: &Engine, region: Option<Region>) -> Vec<f64> {
+    area_distribution_on_side(engine, region, None)
+}
+
+fn area_distribution_on_side(engine: &Engine, region: Option<Region>, side: Option<bool>) -> Vec<f64> {
+    let interval = difficulty_interval(engine, region);
+    normalised((0..engine.space().bin_count()).map(|b| pool_measure(engine, b, interval, side)).collect())
+}
+
+/// The prioritised draw's law over bins: ∝ p(b)·|b ∩ pool|/|b|, from the whole box's p.
+fn priority_distribution(engine: &Engine, region: Option<Region>) -> Vec<f64> {
+    let p = probabilities(engine, None);
+    let interval = difficulty_interval(engine, region);
+    let whole = (f64::NEG_INFINITY, f64::INFINITY);
+    normalised((0..p.len()).map(|b| p[b] * pool_measure(engine, b, interval, None) / pool_measure(engine, b, whole, None)).collect())
 }
 
 fn probabilities(engine: &Engine, region: Option<Region>) -> Vec<f64> {
@@ -113,7 +165,7 @@ fn approach2_draws_follow_the_delta_mixture_of_uniform_and_p() {
         let config = Config { strategy: Strategy::Approach2, weight_mode: mode, ..Config::paper_velocity() };
         let mut engines = engines_at(config, 4);
         let e = &engines[0];
-        let expected = mix(&area_distribution(e, None), 0.1, &probabilities(e, None));
+        let expected = mix(&area_distribution(e, None), 0.1, &priority_distribution(e, None));
         let counts = bin_counts(&mut engines, 4, 0..40);
         assert_chi_square(&counts, &expected, &format!("approach2 {mode:?}"));
     }
@@ -126,8 +178,8 @@ fn rmrl_gts_easy_half_is_delta_mixed_and_middle_half_follows_p() {
         let epoch = 3;
         let mut engines = engines_at(config, epoch);
         let e = engines[0].clone();
-        let easy = mix(&area_distribution(&e, Some(Region::Easy)), 0.1, &probabilities(&e, Some(Region::Easy)));
-        let middle = probabilities(&e, Some(Region::Middle));
+        let easy = mix(&area_distribution(&e, Some(Region::Easy)), 0.1, &priority_distribution(&e, Some(Region::Easy)));
+        let middle = priority_distribution(&e, Some(Region::Middle));
         let mut fresh = engines.clone();
         let easy_counts = bin_counts(&mut engines, epoch, 0..n / 2);
         assert_chi_square(&easy_counts, &easy, &format!("rmrl_gts T_easy {:?}", config.kind));
@@ -152,7 +204,7 @@ fn symmetric_1d_middle_draws_split_equally_between_the_sides() {
     for e in engines_at(config, 1).iter_mut().take(50) {
         let tasks = e.next_tasks(1).unwrap().to_vec();
         let middle = &tasks[20..];
-        assert!(middle.iter().all(|t| e.region_of_bin(e.space().bin_of(*t)) == Region::Middle));
+        assert!(middle.iter().all(|t| e.region_of(*t) == Region::Middle));
         let positive = middle.iter().filter(|t| t[0] >= 0.0).count();
         assert_eq!(positive, 10, "20 middle draws: 10 each side");
     }
@@ -168,9 +220,10 @@ fn approach1_never_draws_from_t_difficult_before_half_of_n_epoch() {
             for epoch in 0..200 {
                 let tasks = e.next_tasks(epoch).unwrap().to_vec();
                 if epoch > 0 {
-                    let regions: Vec<Region> = tasks.iter().map(|t| e.region_of_bin(e.space().bin_of(*t))).collect();
-                    // A T_middle narrower than a bin may hold no bin centre: its quota goes to T_easy.
-                    let has_middle = (0..e.space().bin_count()).any(|b| e.region_of_bin(b) == Region::Middle);
+                    let regions: Vec<Region> = tasks.iter().map(|t| e.region_of(*t)).collect();
+                    // Only a T_middle of zero measure (every expansion done) gives its quota to T_easy.
+                    let middle = difficulty_interval(&e, Some(Region::Middle));
+                    let has_middle = (0..e.space().bin_count()).any(|b| pool_measure(&e, b, middle, None) > 0.0);
                     let easy_quota = if has_middle { n / 2 } else { n };
                     assert!(regions[..easy_quota].iter().all(|&r| r == Region::Easy), "{strategy:?} epoch {epoch}: T_easy quota");
                     assert!(regions[easy_quota..].iter().all(|&r| r == Region::Middle), "{strategy:?} epoch {epoch}: T_middle quota");
@@ -268,4 +321,193 @@ fn golden_tasks_pin_the_generator_and_the_sampler_across_platforms() {
     assert_eq!(bits, GOLDEN);
 }
 
-const GOLDEN: [u64; 2] = [0x3fdeb7a32ba5ff91, 0x3ff0c550dcecd597];
+const GOLDEN: [u64; 2] = [0x3fa9669a860d99eb, 0x3fc677cf979a2b74];
+
+/// Kolmogorov–Smirnov D of `u` against U(0, 1); the 1e-4 critical value is 1.95 / √n.
+fn assert_uniform(mut u: Vec<f64>, what: &str) {
+    assert!(u.iter().all(|x| (0.0..=1.0).contains(x)), "{what}: a position outside its piece");
+    u.sort_by(f64::total_cmp);
+    let n = u.len() as f64;
+    let d = u.iter().enumerate().map(|(i, &x)| ((i + 1) as f64 / n - x).max(x - i as f64 / n)).fold(0.0, f64::max);
+    assert!(d < 1.95 / n.sqrt(), "{what}: KS D = {d} over {n} draws");
+}
+
+/// Epoch-0 scores that put τ_mean on the grid task `target`: it and `twin` score 0
+/// (a tie of equal difficulty), every other task ±1 in turn, so the mean is exactly 0.
+fn epoch_zero_with_tau_mean_at(e: &mut Engine, target: usize, twin: usize) -> (Vec<Point>, Vec<f64>) {
+    let tasks = e.next_tasks(0).unwrap().to_vec();
+    let mut sign = 1.0;
+    let scores = (0..tasks.len())
+        .map(|j| {
+            if j == target || j == twin {
+                0.0
+            } else {
+                sign = -sign;
+                sign
+            }
+        })
+        .collect();
+    (tasks, scores)
+}
+
+/// Engines over `seeds` that share the epoch-0 records putting τ_mean on grid task `target`.
+fn thin_engines(config: Config, target: usize, twin: usize, seeds: u64) -> Vec<Engine> {
+    (0..seeds)
+        .map(|seed| {
+            let mut e = engine(Config { seed, ..config });
+            let (tasks, scores) = epoch_zero_with_tau_mean_at(&mut e, target, twin);
+            e.record(0, &tasks, &scores).unwrap();
+            e
+        })
+        .collect()
+}
+
+#[test]
+fn a_middle_region_inside_one_bin_gets_its_quota_inside_its_bounds_1d() {
+    // [0, 3], N 31: the grid is τ_j = 0.1·j; τ_mean = τ_29 = 2.9, so T_middle =
+    // [2.9, 2.925), a quarter of bin 29 and no bin centre. Engine v1 drew nothing there.
+    for strategy in [Strategy::Approach1, Strategy::RmrlGts] {
+        let config = Config { strategy, weight_mode: WeightMode::WeightedMean, tasks_per_epoch: 31, ..Config::paper_velocity() };
+        let mut engines = thin_engines(config, 29, 29, ENGINES);
+        let r = engines[0].regions().unwrap();
+        assert!((r.m1 - 2.9).abs() < 1e-12 && (r.m2 - 2.925).abs() < 1e-12, "{r:?}");
+        let mut positions = Vec::new();
+        for e in &mut engines {
+            let tasks = e.next_tasks(1).unwrap().to_vec();
+            for t in &tasks[15..] {
+                let d = e.space().difficulty(*t);
+                assert!(r.m1 <= d && d < r.m2, "{strategy:?}: T_middle draw at {d}");
+                positions.push((d - r.m1) / (r.m2 - r.m1));
+            }
+            assert!(tasks[..15].iter().all(|t| e.space().difficulty(*t) < r.m1));
+        }
+        assert_uniform(positions, &format!("{strategy:?} thin T_middle"));
+    }
+}
+
+#[test]
+fn a_middle_shell_narrower_than_a_bin_gets_its_quota_every_epoch_2d() {
+    // [−0.5, 0.5]², the 4 × 5 epoch-0 grid; grid tasks 0 and 4 sit at x = ∓0.4
+    // (difficulty 0.4) and score 0, so τ_mean = 0.4 and T_middle = [0.4, 0.425):
+    // a shell 0.025 wide inside the outer ring of bins, holding no bin centre.
+    for mode in [WeightMode::Paper, WeightMode::WeightedMean] {
+        let config = Config { weight_mode: mode, ..Config::paper_navigation(0.5) };
+        let mut engines = thin_engines(config, 4, 0, ENGINES);
+        let r = engines[0].regions().unwrap();
+        assert_eq!((engines[0].tau_mean().unwrap(), r.m1), (0.4, 0.4));
+        assert!((r.m2 - 0.425).abs() < 1e-15);
+        // The engine's restricted p is the independent model's p(b)·|b ∩ shell|/|b|.
+        let expected = priority_distribution(&engines[0], Some(Region::Middle));
+        let reported = probabilities(&engines[0], Some(Region::Middle));
+        for (b, (x, y)) in expected.iter().zip(&reported).enumerate() {
+            assert!((x - y).abs() < 1e-12, "{mode:?} bin {b}: {x} vs {y}");
+        }
+        // Bins against weight·|b ∩ pool|; positions uniform inside b ∩ pool, which here is
+        // the rectangle b ∩ [−m2, m2]² (the inner square's edges are bin edges).
+        let mut counts = vec![0u64; 100];
+        let mut positions = Vec::new();
+        for e in &mut engines {
+            let tasks = e.next_tasks(1).unwrap().to_vec();
+            for t in &tasks[10..] {
+                let d = e.space().difficulty(*t);
+                assert!(r.m1 <= d && d < r.m2, "{mode:?}: T_middle draw {t:?} at {d}");
+                let b = e.space().bin_of(*t);
+                counts[b] += 1;
+                let (nx, _) = e.space().shape();
+                for (x, k) in [(t[0], b % nx), (t[1], b / nx)] {
+                    let (a, c) = axis_bin(e, k, nx);
+                    let (a, c) = (a.max(-r.m2), c.min(r.m2));
+                    positions.push((x - a) / (c - a));
+                }
+            }
+        }
+        assert_chi_square(&counts, &expected, &format!("{mode:?} thin shell bins"));
+        assert_uniform(positions, &format!("{mode:?} thin shell positions"));
+    }
+    // One run over the first half of N_epoch: T_middle's full quota at every epoch.
+    let mut e = thin_engines(Config::paper_navigation(0.5), 4, 0, 1).remove(0);
+    for epoch in 1..100 {
+        let tasks = e.next_tasks(epoch).unwrap().to_vec();
+        let r = e.regions().unwrap();
+        let middle = tasks.iter().filter(|&&t| e.region_of(t) == Region::Middle).count();
+        assert_eq!(middle, 10, "epoch {epoch}");
+        assert!(tasks[10..].iter().all(|&t| (r.m1..r.m2).contains(&e.space().difficulty(t))), "epoch {epoch}");
+        let scores: Vec<f64> = tasks.iter().map(|&t| synthetic_score(&e, t)).collect();
+        e.record(epoch, &tasks, &scores).unwrap();
+    }
+}
+
+#[test]
+fn uniform_draws_from_a_shell_follow_its_area_law() {
+    // Approach I on [−1, 1]²: T_middle = [m1, m2) with edges off the bin grid, so
+    // corner bins hold L-shaped pieces. Uniform over the shell, P(d < s) =
+    // (s² − m1²)/(m2² − m1²); and the bins follow |b ∩ shell|.
+    let config = Config { strategy: Strategy::Approach1, ..Config::paper_navigation(1.0) };
+    let mut engines = engines_at(config, 1);
+    let r = engines[0].regions().unwrap();
+    assert!(((r.m1 * 10.0).fract().abs() > 1e-6) || ((r.m2 * 10.0).fract().abs() > 1e-6), "{r:?}");
+    let expected = area_distribution(&engines[0], Some(Region::Middle));
+    let mut counts = vec![0u64; expected.len()];
+    let mut cdf = Vec::new();
+    for e in &mut engines {
+        for t in e.next_tasks(1).unwrap()[10..].to_vec() {
+            counts[e.space().bin_of(t)] += 1;
+            let d = e.space().difficulty(t);
+            cdf.push((d * d - r.m1 * r.m1) / (r.m2 * r.m2 - r.m1 * r.m1));
+        }
+    }
+    assert_chi_square(&counts, &expected, "approach1 shell bins");
+    assert_uniform(cdf, "approach1 shell difficulty");
+}
+
+#[test]
+fn a_region_without_p_mass_is_drawn_uniformly_over_its_measure() {
+    // [0, 3], N 31, weighted mean: bins 0–14 score −1 and 15–29 score 0, so f̄ = 1 and
+    // p = 0 on all of T_middle = [1.5, 1.875). Its draws follow its measure: bins 15, 16,
+    // 17 whole and three quarters of bin 18.
+    let config = Config { weight_mode: WeightMode::WeightedMean, tasks_per_epoch: 31, ..Config::paper_velocity() };
+    let mut engines: Vec<Engine> = (0..ENGINES)
+        .map(|seed| {
+            let mut e = engine(Config { seed, ..config });
+            let tasks = e.next_tasks(0).unwrap().to_vec();
+            let scores: Vec<f64> = (0..31).map(|j| if j < 15 { -1.0 } else { 0.0 }).collect();
+            e.record(0, &tasks, &scores).unwrap();
+            e
+        })
+        .collect();
+    let r = engines[0].regions().unwrap();
+    assert!((r.m1 - 1.5).abs() < 1e-12 && (r.m2 - 1.875).abs() < 1e-12);
+    assert!(engines[0].f_bar()[15..].iter().all(|&v| v == 1.0));
+    let mut expected = vec![0.0; 30];
+    expected[15..19].copy_from_slice(&[0.1 / 0.375, 0.1 / 0.375, 0.1 / 0.375, 0.075 / 0.375]);
+    let reported = probabilities(&engines[0], Some(Region::Middle));
+    assert!(reported.iter().zip(&expected).all(|(a, b)| (a - b).abs() < 1e-9), "{reported:?}");
+    let counts = bin_counts(&mut engines, 1, 15..31);
+    assert_chi_square(&counts, &expected, "zero p-mass T_middle");
+}
+
+#[test]
+fn consecutive_seeds_give_independent_first_tasks() {
+    // Seeds 0..4000, uniform strategy, the first four tasks as u = τ/3: each falls in
+    // 20 equal cells uniformly, and the pairs (u_s, u_{s+1}) of consecutive seeds fill
+    // a 10 × 10 grid uniformly, as independent draws do. Seeding PCG with the seed
+    // itself (engine v1) fails the pair test (χ² ≈ 200 on 99 dof at stream position 1).
+    let seeds = 4000u64;
+    let config = Config { strategy: Strategy::Uniform, ..Config::paper_velocity() };
+    let firsts: Vec<Vec<f64>> = (0..seeds)
+        .map(|seed| engine(Config { seed, ..config }).next_tasks(0).unwrap()[..4].iter().map(|t| t[0] / 3.0).collect())
+        .collect();
+    let cell = |u: f64, k: usize| ((u * k as f64) as usize).min(k - 1);
+    for position in 0..4 {
+        let mut marginal = vec![0u64; 20];
+        for f in &firsts {
+            marginal[cell(f[position], 20)] += 1;
+        }
+        assert_chi_square(&marginal, &[1.0 / 20.0; 20], &format!("task {position} over seeds"));
+        let mut pairs = vec![0u64; 100];
+        for w in firsts.windows(2) {
+            pairs[cell(w[0][position], 10) * 10 + cell(w[1][position], 10)] += 1;
+        }
+        assert_chi_square(&pairs, &[1.0 / 100.0; 100], &format!("task {position}, consecutive seeds as pairs"));
+    }
+}

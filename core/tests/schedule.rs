@@ -43,8 +43,8 @@ fn tau_mean_and_regions_before_and_after_each_expansion() {
         if r.expansions == 8 {
             // m2 = 3.075 ≥ 3: T_middle = [2.925, 3] takes d_max, T_difficult is empty.
             assert_eq!(r.classify(3.0), Region::Middle);
-            assert_eq!(e.region_of_bin(29), Region::Middle);
-            assert_eq!(e.region_of_bin(28), Region::Easy);
+            assert_eq!(e.region_of(e.space().centre(29)), Region::Middle);
+            assert_eq!(e.region_of(e.space().centre(28)), Region::Easy);
         }
         if epoch >= 100 && (epoch - 100) % 10 == 0 {
             let k = (epoch - 100) / 10 + 1;
@@ -61,7 +61,7 @@ fn tau_mean_and_regions_before_and_after_each_expansion() {
     let r = e.regions().unwrap();
     assert_eq!(r.expansions, 10);
     assert!((r.m1 - 3.225).abs() < 1e-12 && (r.m2 - 3.375).abs() < 1e-12);
-    assert!((0..30).all(|b| e.region_of_bin(b) == Region::Easy));
+    assert!((0..30).all(|b| e.region_of(e.space().centre(b)) == Region::Easy));
     // Epochs past N_epoch keep the final regions.
     let tasks = e.next_tasks(200).unwrap().to_vec();
     assert_eq!(e.regions().unwrap().expansions, 10);
@@ -78,10 +78,10 @@ fn classification_follows_the_half_open_intervals() {
     assert_eq!(r.classify(1.875), Region::Difficult);
     assert_eq!(r.classify(3.0), Region::Difficult);
     // Bin 14 (centre 1.45) is easy, bin 15 (1.55) middle, bin 19 (1.95) difficult.
-    assert_eq!(e.region_of_bin(14), Region::Easy);
-    assert_eq!(e.region_of_bin(15), Region::Middle);
-    assert_eq!(e.region_of_bin(18), Region::Middle);
-    assert_eq!(e.region_of_bin(19), Region::Difficult);
+    assert_eq!(e.region_of(e.space().centre(14)), Region::Easy);
+    assert_eq!(e.region_of(e.space().centre(15)), Region::Middle);
+    assert_eq!(e.region_of(e.space().centre(18)), Region::Middle);
+    assert_eq!(e.region_of(e.space().centre(19)), Region::Difficult);
 }
 
 #[test]
@@ -118,7 +118,7 @@ fn strategies_without_approach_one_report_no_regions() {
         let mut e = engine(Config { strategy, ..Config::paper_velocity() });
         run(&mut e, 3, synthetic_score);
         assert_eq!(e.regions(), Err(Error::NoRegions));
-        assert!((0..30).all(|b| e.region_of_bin(b) == Region::Easy));
+        assert!((0..30).all(|b| e.region_of(e.space().centre(b)) == Region::Easy));
     }
     let e = engine(Config::paper_velocity());
     assert_eq!(e.regions(), Err(Error::NoRegions), "before epoch 0 is recorded");

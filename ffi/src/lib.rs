@@ -92,10 +92,14 @@ pub struct RmrlGtsConfig {
     pub bin_width: f64,
     /// δ ∈ [0, 1].
     pub delta: f64,
+    /// Expanded by SplitMix64 into the generator's state and stream, so
+    /// consecutive seeds (0, 1, 2, …) give independent runs.
     pub seed: u64,
 }
 
-/// Approach I's regions: T_easy d < m1, T_middle m1 ≤ d < m2, T_difficult the rest.
+/// Approach I's regions, intervals of difficulty d: T_easy d < m1, T_middle
+/// m1 ≤ d < m2 (up to d_max inclusive once m2 ≥ d_max), T_difficult the rest.
+/// A region need not hold a bin centre: draws come from its own bounds.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RmrlGtsRegions {
@@ -389,6 +393,8 @@ pub unsafe extern "C" fn rmrl_gts_epoch(engine: *const RmrlGtsEngine, epoch: *mu
 
 /// Draws epoch `epoch`'s tasks into `tasks`, which holds `capacity` tasks of
 /// `dim` doubles each (x then y in 2D); writes the task count to `count`.
+/// Each draw picks a bin b of its pool with probability ∝ weight(b)·|b ∩ pool|
+/// and a point uniformly inside b ∩ pool (SPEC §2 Draws).
 ///
 /// # Safety
 /// `tasks` NULL or valid for writes of `capacity · dim` doubles; others NULL or valid.
@@ -530,8 +536,11 @@ pub unsafe extern "C" fn rmrl_gts_f_bar(
     unsafe { per_bin(engine, out, capacity, count, |e, out| Ok(out.copy_from_slice(e.f_bar()))) }
 }
 
-/// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code) and
-/// renormalised there: the distribution of a prioritised draw from it.
+/// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code):
+/// p(b)·|b ∩ region|/|b|, renormalised, where |b ∩ region| is the length or
+/// area of the part of bin b whose difficulty lies in the region. That is the
+/// distribution over bins of a prioritised draw from the region (uniform over
+/// its measure when it holds no p-mass; all 0 for a region of zero measure).
 ///
 /// # Safety
 /// See `per_bin`.

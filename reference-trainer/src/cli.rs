@@ -110,9 +110,10 @@ pub struct EvalArgs {
     /// Episodes per test task and phase (default: the run's).
     #[arg(long)]
     pub episodes: Option<usize>,
-    /// Seed of the evaluation's random streams.
-    #[arg(long, default_value_t = 1_000_003)]
-    pub seed: u64,
+    /// Seed of the evaluation's random streams (default: the run's training seed,
+    /// so every strategy trained with one seed is evaluated on the same streams, SPEC §8).
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Evaluate every k-th test task only (1: the full SPEC §8 set).
     #[arg(long, default_value_t = 1)]
     pub stride: usize,
@@ -269,7 +270,8 @@ pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
     let state = load_state(&files)?;
     let config = &state.config;
     let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(args.stride.max(1)).collect();
-    let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), args.seed)?;
+    let seed = args.seed.unwrap_or(config.seed);
+    let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), seed)?;
     write_csv(&files.eval, &records)?;
     match config.env {
         EnvKind::Navigation => {

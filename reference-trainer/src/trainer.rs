@@ -9,7 +9,7 @@ use crate::rollout::sample;
 use crate::run::RunConfig;
 use crate::seeds::{Phase, stream};
 use rayon::prelude::*;
-use rmrl_gts_core::{Engine, Point};
+use rmrl_gts_core::{Engine, Point, SNAPSHOT_VERSION};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -72,7 +72,16 @@ impl State {
             .map(|i| u8::from_str_radix(&self.engine[2 * i..2 * i + 2], 16))
             .collect::<Result<Vec<u8>, _>>()
             .map_err(|e| format!("checkpoint engine bytes: {e}"))?;
-        Engine::restore(&bytes).map_err(|e| format!("checkpoint engine: {e}"))
+        Engine::restore(&bytes).map_err(|e| match e {
+            rmrl_gts_core::Error::SnapshotVersion => {
+                let found = bytes.get(8..12).map_or(0, |v| u32::from_le_bytes([v[0], v[1], v[2], v[3]]));
+                format!(
+                    "checkpoint engine: snapshot format version {found}, this build reads version {SNAPSHOT_VERSION} \
+                     (the engine's draws changed): the run cannot be resumed, train it afresh"
+                )
+            }
+            e => format!("checkpoint engine: {e}"),
+        })
     }
 }
 

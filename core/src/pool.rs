@@ -1,0 +1,378 @@
+//! Where a draw may land, exactly (SPEC §2 Draws): a pool is an interval of
+//! difficulty (a region, one side of it, or the whole box), not a set of bins.
+//!
+//! Every pool is an outer box minus an inner box, the same interval on each
+//! used axis: in 2D the square shell {a ≤ max(|x|, |y|) < b}, in symmetric 1D
+//! the pair of intervals a ≤ |x| < b (or one side of it), in one-sided 1D the
+//! interval [a, b). So a bin's part in the pool, b ∩ pool, has the measure
+//! |Bx ∩ O|·|By ∩ O| − |Bx ∩ I|·|By ∩ I| from per-axis overlaps alone, and is
+//! at most four rectangles (two intervals in 1D), drawn from without rejection.
+//!
+//! A draw picks bin b with probability ∝ weight(b)·|b ∩ pool|, weight 1
+//! (uniform) or p(b)/|b| (prioritised), then a point uniformly in b ∩ pool.
+
+use crate::rng::{Pcg32, UNIT};
+use crate::schedule::{Region, Regions};
+use crate::space::Space;
+use crate::{MAX_BINS_PER_AXIS, Point, SpaceKind};
+
+/// A part of the box named by the regions in force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Part {
+    Whole,
+    Region(Region),
+    /// One side of 0 of T_middle, for symmetric 1D spaces.
+    MiddleSide { positive: bool },
+}
+
+/// The pool's set: every used axis inside `outer`, and not every used axis
+/// inside `inner`. `inner` lies within `outer` and may be empty (length ≤ 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Shape {
+    outer: (f64, f64),
+    inner: (f64, f64),
+}
+
+/// The intersection of two closed intervals; empty when its end ≤ its start.
+fn clip((a, b): (f64, f64), (c, d): (f64, f64)) -> (f64, f64) {
+    (a.max(c), b.min(d))
+}
+
+fn length((a, b): (f64, f64)) -> f64 {
+    (b - a).max(0.0)
+}
+
+impl Shape {
+    /// The set of `part` under `regions`, clipped to the box.
+    pub(crate) fn of(space: &Space, regions: Regions, part: Part) -> Shape {
+        let (d_min, _) = space.difficulty_range();
+        let ((d_lo, d_hi), side) = match part {
+            Part::Whole => ((d_min, f64::INFINITY), None),
+            Part::Region(Region::Easy) => ((d_min, regions.m1), None),
+            Part::Region(Region::Middle) => ((regions.m1, regions.m2), None),
+            Part::Region(Region::Difficult) => ((regions.m2, f64::INFINITY), None),
+            Part::MiddleSide { positive } => ((regions.m1, regions.m2), Some(positive)),
+        };
+        // d ≥ d_lo is "not inside the inner box"; d < d_hi "inside the outer one". Once
+        // m2 ≥ d_max the outer box is the whole box: T_middle takes d_max (SPEC §4).
+        let (outer, inner) = match space.kind {
+            SpaceKind::OneSided1D => ((space.lo, d_hi.min(space.hi)), (space.lo, d_lo.min(space.hi))),
+            SpaceKind::Symmetric1D | SpaceKind::Symmetric2D => {
+                let (h, a) = (d_hi.min(space.hi), d_lo.min(space.hi));
+                ((-h, h), (-a, a))
+            }
+        };
+        let half = match side {
+            None => (f64::NEG_INFINITY, f64::INFINITY),
+            Some(true) => (0.0, f64::INFINITY),
+            Some(false) => (f64::NEG_INFINITY, 0.0),
+        };
+        let outer = clip(outer, half);
+        Shape { outer, inner: clip(clip(inner, half), outer) }
+    }
+}
+
+/// A pool's total weight under each weighting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Masses {
+    /// Σ |b ∩ pool|: the pool's length or area.
+    pub(crate) area: f64,
+    /// Σ p(b)·|b ∩ pool|/|b|: the pool's p-mass.
+    pub(crate) priority: f64,
+}
+
+impl Masses {
+    /// The weighting a draw really uses and the total under it: priority
+    /// falls back to area when the pool holds no p-mass (SPEC §5).
+    pub(crate) fn resolve(&self, wanted: Weighting) -> (Weighting, f64) {
+        match wanted {
+            Weighting::Priority if self.priority > 0.0 => (Weighting::Priority, self.priority),
+            _ => (Weighting::Area, self.area),
+        }
+    }
+}
+
+/// How a draw weighs the bins of its pool.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Weighting {
+    /// weight(b) = 1: uniform over the pool's measure.
+    Area,
+    /// weight(b) = p(b)/|b|: p restricted to the pool.
+    Priority,
+}
+
+/// A shape laid over the bins: per axis bin, the length of its part inside
+/// the outer and the inner interval and those lengths over the bin's extent.
+/// 2D uses the same entries for y (a square box, square shells); 1D has no y.
+#[derive(Clone, Debug)]
+pub(crate) struct Cover {
+    shape: Shape,
+    two_d: bool,
+    nx: usize,
+    outer_len: [f64; MAX_BINS_PER_AXIS],
+    inner_len: [f64; MAX_BINS_PER_AXIS],
+    outer_frac: [f64; MAX_BINS_PER_AXIS],
+    inner_frac: [f64; MAX_BINS_PER_AXIS],
+    /// The axis bins `first..end` meet the outer interval; no other bin is in the pool.
+    first: usize,
+    end: usize,
+}
+
+impl Cover {
+    pub(crate) fn new(space: &Space, shape: Shape) -> Self {
+        let (nx, _) = space.shape();
+        let mut c = Cover {
+            shape,
+            two_d: space.dim() == 2,
+            nx,
+            outer_len: [0.0; MAX_BINS_PER_AXIS],
+            inner_len: [0.0; MAX_BINS_PER_AXIS],
+            outer_frac: [0.0; MAX_BINS_PER_AXIS],
+            inner_frac: [0.0; MAX_BINS_PER_AXIS],
+            first: nx,
+            end: 0,
+        };
+        for k in 0..nx {
+            let (outer, inner) = (space.axis_overlap(k, shape.outer), space.axis_overlap(k, shape.inner));
+            if outer > 0.0 {
+                c.first = c.first.min(k);
+                c.end = k + 1;
+            }
+            let extent = space.axis_extent(k);
+            (c.outer_len[k], c.inner_len[k]) = (outer, inner);
+            (c.outer_frac[k], c.inner_frac[k]) = (fraction(outer, extent), fraction(inner, extent));
+        }
+        c
+    }
+
+    /// |b ∩ pool| for bin (ix, iy). Rounding is monotone and inner ⊂ outer, so
+    /// the difference is never below 0; a bin wholly inside the inner box gets exactly 0.
+    fn measure(&self, ix: usize, iy: usize) -> f64 {
+        if self.two_d {
+            self.outer_len[ix] * self.outer_len[iy] - self.inner_len[ix] * self.inner_len[iy]
+        } else {
+            self.outer_len[ix] - self.inner_len[ix]
+        }
+    }
+
+    /// |b ∩ pool| / |b|.
+    fn fraction(&self, ix: usize, iy: usize) -> f64 {
+        if self.two_d {
+            self.outer_frac[ix] * self.outer_frac[iy] - self.inner_frac[ix] * self.inner_frac[iy]
+        } else {
+            self.outer_frac[ix] - self.inner_frac[ix]
+        }
+    }
+
+    /// Bin b = (ix, iy)'s weight·|b ∩ pool|: its share of a draw before normalisation.
+    pub(crate) fn weight(&self, weighting: Weighting, p: &[f64], b: usize, ix: usize, iy: usize) -> f64 {
+        match weighting {
+            Weighting::Area => self.measure(ix, iy),
+            Weighting::Priority => p[b] * self.fraction(ix, iy),
+        }
+    }
+
+    /// Calls `visit(b, ix, iy)` on every bin that meets the outer box, row by
+    /// row, until it returns false.
+    pub(crate) fn sweep(&self, mut visit: impl FnMut(usize, usize, usize) -> bool) {
+        let rows = if self.two_d { self.first..self.end } else { 0..1 };
+        for iy in rows {
+            for ix in self.first..self.end {
+                if !visit(iy * self.nx + ix, ix, iy) {
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Both totals, from one sweep in the order the draws sum them.
+    pub(crate) fn masses(&self, p: &[f64]) -> Masses {
+        let mut m = Masses { area: 0.0, priority: 0.0 };
+        self.sweep(|b, ix, iy| {
+            m.area += self.weight(Weighting::Area, p, b, ix, iy);
+            m.priority += self.weight(Weighting::Priority, p, b, ix, iy);
+            true
+        });
+        m
+    }
+
+    /// Places a pool's draws, given as sorted keys (unit draw in bits 8..61,
+    /// slot in bits 0..8), by one sweep over the cumulative weights.
+    pub(crate) fn choose_bins(&self, (weighting, total): (Weighting, f64), p: &[f64], keys: &[u64], bins: &mut [u16]) {
+        let unit = |key: u64| ((key >> 8) & ((1 << 53) - 1)) as f64 * UNIT;
+        let slot = |key: u64| (key & 0xff) as usize;
+        let (mut cumulative, mut next, mut last) = (0.0, 0, None);
+        self.sweep(|b, ix, iy| {
+            let w = self.weight(weighting, p, b, ix, iy);
+            if w > 0.0 {
+                cumulative += w;
+                last = Some(b as u16);
+                while next < keys.len() && unit(keys[next]) * total < cumulative {
+                    bins[slot(keys[next])] = b as u16;
+                    next += 1;
+                }
+            }
+            next < keys.len()
+        });
+        // Rounding can leave a draw at the very top of the range: it belongs to the last bin.
+        let last = last.unwrap_or(0);
+        for &key in &keys[next..] {
+            bins[slot(key)] = last;
+        }
+    }
+
+    /// A point uniform in bin b ∩ pool: b ∩ outer box minus b ∩ inner box,
+    /// split into at most four disjoint rectangles (1D: two intervals) and
+    /// drawn from by measure. Consumes one unit for the piece when more than
+    /// one has measure, then one per axis.
+    pub(crate) fn point_in(&self, space: &Space, b: usize, rng: &mut Pcg32) -> Point {
+        let (ix, iy) = space.split(b);
+        let outer = self.shape.outer;
+        let a_x = clip(space.axis_interval(ix), outer);
+        let c_x = clip(a_x, self.shape.inner);
+        if !self.two_d {
+            // b ∩ pool is a_x less c_x: one interval, or two when c_x lies inside it.
+            let piece = if length(c_x) == 0.0 {
+                a_x
+            } else {
+                let (left, right) = ((a_x.0, c_x.0), (c_x.1, a_x.1));
+                match (length(left) > 0.0, length(right) > 0.0) {
+                    (true, true) if rng.next_unit() * (length(left) + length(right)) >= length(left) => right,
+                    (true, _) => left,
+                    (false, _) => right,
+                }
+            };
+            return [open_draw(piece, rng), 0.0];
+        }
+        let a_y = clip(space.axis_interval(iy), outer);
+        let c_y = clip(a_y, self.shape.inner);
+        let chosen = if length(c_x) == 0.0 || length(c_y) == 0.0 {
+            (a_x, a_y)
+        } else {
+            let pieces = [((a_x.0, c_x.0), a_y), ((c_x.1, a_x.1), a_y), (c_x, (a_y.0, c_y.0)), (c_x, (c_y.1, a_y.1))];
+            let area = |(x, y): ((f64, f64), (f64, f64))| length(x) * length(y);
+            let (mut chosen, mut total, mut with_measure) = (pieces[0], 0.0, 0);
+            for &piece in &pieces {
+                if area(piece) > 0.0 {
+                    (chosen, total, with_measure) = (piece, total + area(piece), with_measure + 1);
+                }
+            }
+            if with_measure > 1 {
+                let target = rng.next_unit() * total;
+                let mut cumulative = 0.0;
+                for &piece in &pieces {
+                    cumulative += area(piece);
+                    if area(piece) > 0.0 && target < cumulative {
+                        chosen = piece;
+                        break;
+                    }
+                }
+            }
+            chosen
+        };
+        [open_draw(chosen.0, rng), open_draw(chosen.1, rng)]
+    }
+}
+
+/// part / whole, dividing only for a bin partly inside: a bin wholly inside an
+/// interval gets exactly 1, so p(b) passes unscaled, and most bins cost no division.
+fn fraction(part: f64, whole: f64) -> f64 {
+    if part == whole {
+        1.0
+    } else if part == 0.0 {
+        0.0
+    } else {
+        part / whole
+    }
+}
+
+/// A point uniform strictly inside (a, b): never on a bin edge or a region
+/// bound, so a T_middle draw has m1 < d < m2 whatever the rounding.
+fn open_draw((a, b): (f64, f64), rng: &mut Pcg32) -> f64 {
+    // The midpoints of 2⁵³ equal cells of [0, 1): uniform on (0, 1).
+    let u = (rng.next_bits53() as f64 + 0.5) * UNIT;
+    let x = a + u * (b - a);
+    if x <= a {
+        a.next_up()
+    } else if x >= b {
+        b.next_down()
+    } else {
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+
+    fn regions(m1: f64, m2: f64, d_max: f64) -> Regions {
+        Regions { m1, m2, expansions: 0, d_max }
+    }
+
+    #[test]
+    fn shell_measure_per_bin_worked_by_hand() {
+        // [−0.5, 0.5]², w 0.1, T_middle = [0.4, 0.425): the outer ring of bins holds
+        // strips 0.025 wide. Edge bin (ix 9, iy 5): [0.4, 0.5) × [0, 0.1) ∩ shell =
+        // [0.4, 0.425) × [0, 0.1): 0.0025. Corner bin (9, 9): [0.4, 0.425)²: 0.000625.
+        let space = Space::new(&Config::paper_navigation(0.5));
+        let cover = Cover::new(&space, Shape::of(&space, regions(0.4, 0.425, 0.5), Part::Region(Region::Middle)));
+        assert!((cover.measure(9, 5) - 0.0025).abs() < 1e-15);
+        assert!((cover.measure(9, 9) - 0.025 * 0.025).abs() < 1e-15);
+        assert_eq!(cover.measure(5, 5), 0.0);
+        assert_eq!(cover.measure(8, 5), 0.0);
+        // Total: the shell's area 4·(0.425² − 0.4²) = 0.0825.
+        let m = cover.masses(&[0.01; 100]);
+        assert!((m.area - 0.0825).abs() < 1e-14, "{}", m.area);
+        // Uniform p = 1/100 per bin of area 0.01: p-mass = area / box area.
+        assert!((m.priority - 0.0825).abs() < 1e-14, "{}", m.priority);
+    }
+
+    #[test]
+    fn one_sided_interval_inside_one_bin() {
+        // [0, 3], T_middle = [2.9, 2.925): all of it in bin 29, a quarter of the bin.
+        let space = Space::new(&Config::paper_velocity());
+        let cover = Cover::new(&space, Shape::of(&space, regions(2.9, 2.925, 3.0), Part::Region(Region::Middle)));
+        assert_eq!((cover.first, cover.end), (0, 30));
+        assert!((cover.measure(29, 0) - 0.025).abs() < 1e-15);
+        assert!((cover.fraction(29, 0) - 0.25).abs() < 1e-12);
+        // Bin 28 ends at 0 + 29·0.1 = 2.9000000000000004, so it holds a 4e-16 sliver of [2.9, 2.925).
+        assert!((0..28).all(|k| cover.measure(k, 0) == 0.0));
+        assert!(cover.measure(28, 0) < 1e-15);
+    }
+
+    #[test]
+    fn symmetric_sides_and_zero_measure_parts() {
+        let space = Space::new(&Config { kind: SpaceKind::Symmetric1D, tau_min: -3.0, ..Config::paper_velocity() });
+        let r = regions(1.0, 1.25, 3.0);
+        let side = |positive| Cover::new(&space, Shape::of(&space, r, Part::MiddleSide { positive })).masses(&[0.0; 60]);
+        assert!((side(true).area - 0.25).abs() < 1e-12 && (side(false).area - 0.25).abs() < 1e-12);
+        // Both sides make the whole of T_middle.
+        let middle = Cover::new(&space, Shape::of(&space, r, Part::Region(Region::Middle))).masses(&[0.0; 60]);
+        assert!((middle.area - 0.5).abs() < 1e-12);
+        // Past d_max (every expansion done), T_middle is empty and T_easy the box.
+        let done = regions(3.225, 3.375, 3.0);
+        assert_eq!(Cover::new(&space, Shape::of(&space, done, Part::Region(Region::Middle))).masses(&[0.0; 60]).area, 0.0);
+        let easy = Cover::new(&space, Shape::of(&space, done, Part::Region(Region::Easy))).masses(&[0.0; 60]);
+        assert!((easy.area - 6.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn points_stay_strictly_inside_the_bin_and_the_shell() {
+        let space = Space::new(&Config::paper_navigation(0.5));
+        let shape = Shape::of(&space, regions(0.4, 0.425, 0.5), Part::Region(Region::Middle));
+        let cover = Cover::new(&space, shape);
+        let mut rng = Pcg32::from_seed_u64(3);
+        for b in 0..100 {
+            if cover.measure(b % 10, b / 10) == 0.0 {
+                continue;
+            }
+            for _ in 0..200 {
+                let t = cover.point_in(&space, b, &mut rng);
+                let d = space.difficulty(t);
+                assert!((0.4..0.425).contains(&d), "bin {b}: {t:?}");
+                assert_eq!(space.bin_of(t), b);
+            }
+        }
+    }
+}
