@@ -1,6 +1,6 @@
 //! The engine: one value holding the whole curriculum state (SPEC §3, §6).
 
-use crate::pool::{Cover, Masses, Part, Shape, Weighting};
+use crate::pool::{Cover, Part, Shape, Weighting};
 use crate::rng::Pcg32;
 use crate::schedule::{Region, Regions, Schedule};
 use crate::scores::ScoreTable;
@@ -163,9 +163,8 @@ impl Engine {
         let n = self.space.bin_count();
         let out = out.get_mut(..n).ok_or(Error::BufferTooSmall)?;
         let part = region.map_or(Part::Whole, Part::Region);
-        let cover = Cover::new(&self.space, Shape::of(&self.space, self.region_bounds(), part));
-        let masses = cover.masses(&self.table.p);
-        let (weighting, total) = masses.resolve(Weighting::Priority);
+        let cover = Cover::new(&self.space, Shape::of(&self.space, self.region_bounds(), part), &self.table.p);
+        let (weighting, total) = cover.masses.resolve(Weighting::Priority);
         out.fill(0.0);
         if total > 0.0 {
             cover.sweep(|b, ix, iy| {
@@ -188,27 +187,14 @@ impl Engine {
             return;
         }
         let regions = self.region_bounds();
-        let parts = self.parts();
         // At most three parts: T_easy and T_middle, whose symmetric 1D sides are two.
-        let covers: Vec<(Cover, Masses), 3> = parts
-            .iter()
-            .map(|&part| {
-                let cover = Cover::new(&self.space, Shape::of(&self.space, regions, part));
-                let masses = cover.masses(&self.table.p);
-                (cover, masses)
-            })
-            .collect();
+        let mut covers: Vec<Cover, 3> = Vec::new();
+        for part in self.parts() {
+            let _ = covers.push(Cover::new(&self.space, Shape::of(&self.space, regions, part), &self.table.p));
+        }
         let mut pools: Vec<Pool, MAX_TASKS> = Vec::new();
         let _ = pools.resize(n, Pool { part: 0, weighting: Weighting::Area });
-        let covers = if self.assign_pools(&covers, &mut pools) {
-            covers
-        } else {
-            // No region has measure: only a degenerate box gets here. Draw from it whole.
-            let cover = Cover::new(&self.space, Shape::of(&self.space, regions, Part::Whole));
-            let masses = cover.masses(&self.table.p);
-            pools.fill(Pool { part: 0, weighting: Weighting::Area });
-            core::iter::once((cover, masses)).collect()
-        };
+        self.assign_pools(&covers, &mut pools);
         // One sort of keys (pool, unit draw, slot) groups each pool's draws in
         // increasing order, so a single sweep per pool places all of them.
         let mut keys: Vec<u64, MAX_TASKS> = Vec::new();
@@ -219,11 +205,11 @@ impl Engine {
         let mut bins = [0u16; MAX_TASKS];
         for run in keys.chunk_by(|a, b| a >> 61 == b >> 61) {
             let pool = pools[(run[0] & 0xff) as usize];
-            let (cover, masses) = &covers[pool.part as usize];
-            cover.choose_bins(masses.resolve(pool.weighting), &self.table.p, run, &mut bins);
+            let cover = &covers[pool.part as usize];
+            cover.choose_bins(cover.masses.resolve(pool.weighting), &self.table.p, run, &mut bins);
         }
         for (&bin, pool) in bins[..n].iter().zip(&pools) {
-            let task = covers[pool.part as usize].0.point_in(&self.space, bin as usize, &mut self.rng);
+            let task = covers[pool.part as usize].point_in(&self.space, bin as usize, &mut self.rng);
             let _ = self.tasks.push(task);
         }
     }
@@ -246,12 +232,11 @@ impl Engine {
     }
 
     /// Which part and weighting each of the epoch's draws uses (SPEC §3's
-    /// quotas); `covers` are the parts of [`Engine::parts`]. False if no part
-    /// has measure.
-    fn assign_pools(&mut self, covers: &[(Cover, Masses)], pools: &mut [Pool]) -> bool {
+    /// quotas); `covers` are the parts of [`Engine::parts`].
+    fn assign_pools(&mut self, covers: &[Cover], pools: &mut [Pool]) {
         let n = pools.len();
         let delta = self.config.delta;
-        let has = |part: usize| covers.get(part).is_some_and(|(_, m)| m.area > 0.0);
+        let has = |part: usize| covers.get(part).is_some_and(|c| c.masses.area > 0.0);
         match self.config.strategy {
             Strategy::Uniform => pools.fill(Pool { part: 0, weighting: Weighting::Area }),
             Strategy::Approach2 => {
@@ -263,11 +248,11 @@ impl Engine {
             Strategy::Approach1 | Strategy::RmrlGts => {
                 let approach2 = self.config.strategy == Strategy::RmrlGts;
                 let (sides, (positive, negative)) = (covers.len() == 3, (has(1), has(2)));
+                // Both regions of zero measure: only a box whose area underflows.
                 let easy_quota = match (has(0), positive || negative) {
                     (true, true) => n / 2,
-                    (true, false) => n,
                     (false, true) => 0,
-                    (false, false) => return false,
+                    (_, false) => n,
                 };
                 for pool in &mut pools[..easy_quota] {
                     let mixed = approach2 && self.rng.next_unit() >= delta;
@@ -288,7 +273,6 @@ impl Engine {
                 }
             }
         }
-        true
     }
 }
 

@@ -106,65 +106,78 @@ pub(crate) enum Weighting {
 /// 2D uses the same entries for y (a square box, square shells); 1D has no y.
 #[derive(Clone, Debug)]
 pub(crate) struct Cover {
+    /// The pool's totals under the p it was laid with.
+    pub(crate) masses: Masses,
     shape: Shape,
     two_d: bool,
     nx: usize,
-    outer_len: [f64; MAX_BINS_PER_AXIS],
-    inner_len: [f64; MAX_BINS_PER_AXIS],
-    outer_frac: [f64; MAX_BINS_PER_AXIS],
-    inner_frac: [f64; MAX_BINS_PER_AXIS],
+    axis: [AxisCover; MAX_BINS_PER_AXIS],
     /// The axis bins `first..end` meet the outer interval; no other bin is in the pool.
     first: usize,
     end: usize,
 }
 
+/// One axis bin's share of a shape's outer and inner interval.
+#[derive(Clone, Copy, Debug, Default)]
+struct AxisCover {
+    outer_len: f64,
+    inner_len: f64,
+    outer_frac: f64,
+    inner_frac: f64,
+}
+
 impl Cover {
-    pub(crate) fn new(space: &Space, shape: Shape) -> Self {
+    /// The cover of `shape`, with its masses under `p`.
+    pub(crate) fn new(space: &Space, shape: Shape, p: &[f64]) -> Self {
         let (nx, _) = space.shape();
-        let mut c = Cover {
+        let mut cover = Cover {
+            masses: Masses { area: 0.0, priority: 0.0 },
             shape,
             two_d: space.dim() == 2,
             nx,
-            outer_len: [0.0; MAX_BINS_PER_AXIS],
-            inner_len: [0.0; MAX_BINS_PER_AXIS],
-            outer_frac: [0.0; MAX_BINS_PER_AXIS],
-            inner_frac: [0.0; MAX_BINS_PER_AXIS],
+            axis: [AxisCover::default(); MAX_BINS_PER_AXIS],
             first: nx,
             end: 0,
         };
-        for k in 0..nx {
-            let (outer, inner) = (space.axis_overlap(k, shape.outer), space.axis_overlap(k, shape.inner));
-            if outer > 0.0 {
-                c.first = c.first.min(k);
-                c.end = k + 1;
+        // Bins before the one holding the outer start, less one for its edge rule,
+        // end before the interval and are never read: start the scan there.
+        let start = space.axis_bin(shape.outer.0.max(space.lo)).saturating_sub(1);
+        for k in start..nx {
+            let bin = space.axis_interval(k);
+            let outer = length(clip(bin, shape.outer));
+            if outer == 0.0 {
+                if cover.end > 0 {
+                    break;
+                }
+                continue;
             }
-            let extent = space.axis_extent(k);
-            (c.outer_len[k], c.inner_len[k]) = (outer, inner);
-            (c.outer_frac[k], c.inner_frac[k]) = (fraction(outer, extent), fraction(inner, extent));
+            let (inner, extent) = (length(clip(bin, shape.inner)), bin.1 - bin.0);
+            cover.axis[k] =
+                AxisCover { outer_len: outer, inner_len: inner, outer_frac: fraction(outer, extent), inner_frac: fraction(inner, extent) };
+            cover.first = cover.first.min(k);
+            cover.end = k + 1;
         }
-        c
+        cover.masses = cover.sum_masses(p);
+        cover
     }
 
     /// |b ∩ pool| for bin (ix, iy). Rounding is monotone and inner ⊂ outer, so
     /// the difference is never below 0; a bin wholly inside the inner box gets exactly 0.
+    #[inline]
     fn measure(&self, ix: usize, iy: usize) -> f64 {
-        if self.two_d {
-            self.outer_len[ix] * self.outer_len[iy] - self.inner_len[ix] * self.inner_len[iy]
-        } else {
-            self.outer_len[ix] - self.inner_len[ix]
-        }
+        let (x, y) = (&self.axis[ix], &self.axis[iy]);
+        if self.two_d { x.outer_len * y.outer_len - x.inner_len * y.inner_len } else { x.outer_len - x.inner_len }
     }
 
     /// |b ∩ pool| / |b|.
+    #[inline]
     fn fraction(&self, ix: usize, iy: usize) -> f64 {
-        if self.two_d {
-            self.outer_frac[ix] * self.outer_frac[iy] - self.inner_frac[ix] * self.inner_frac[iy]
-        } else {
-            self.outer_frac[ix] - self.inner_frac[ix]
-        }
+        let (x, y) = (&self.axis[ix], &self.axis[iy]);
+        if self.two_d { x.outer_frac * y.outer_frac - x.inner_frac * y.inner_frac } else { x.outer_frac - x.inner_frac }
     }
 
     /// Bin b = (ix, iy)'s weight·|b ∩ pool|: its share of a draw before normalisation.
+    #[inline]
     pub(crate) fn weight(&self, weighting: Weighting, p: &[f64], b: usize, ix: usize, iy: usize) -> f64 {
         match weighting {
             Weighting::Area => self.measure(ix, iy),
@@ -174,6 +187,7 @@ impl Cover {
 
     /// Calls `visit(b, ix, iy)` on every bin that meets the outer box, row by
     /// row, until it returns false.
+    #[inline]
     pub(crate) fn sweep(&self, mut visit: impl FnMut(usize, usize, usize) -> bool) {
         let rows = if self.two_d { self.first..self.end } else { 0..1 };
         for iy in rows {
@@ -186,7 +200,7 @@ impl Cover {
     }
 
     /// Both totals, from one sweep in the order the draws sum them.
-    pub(crate) fn masses(&self, p: &[f64]) -> Masses {
+    fn sum_masses(&self, p: &[f64]) -> Masses {
         let mut m = Masses { area: 0.0, priority: 0.0 };
         self.sweep(|b, ix, iy| {
             m.area += self.weight(Weighting::Area, p, b, ix, iy);
@@ -226,13 +240,13 @@ impl Cover {
     /// drawn from by measure. Consumes one unit for the piece when more than
     /// one has measure, then one per axis.
     pub(crate) fn point_in(&self, space: &Space, b: usize, rng: &mut Pcg32) -> Point {
-        let (ix, iy) = space.split(b);
+        let (ix, iy) = if self.two_d { space.split(b) } else { (b, 0) };
         let outer = self.shape.outer;
         let a_x = clip(space.axis_interval(ix), outer);
         let c_x = clip(a_x, self.shape.inner);
         if !self.two_d {
             // b ∩ pool is a_x less c_x: one interval, or two when c_x lies inside it.
-            let piece = if length(c_x) == 0.0 {
+            let piece = if c_x.1 <= c_x.0 {
                 a_x
             } else {
                 let (left, right) = ((a_x.0, c_x.0), (c_x.1, a_x.1));
@@ -288,16 +302,20 @@ fn fraction(part: f64, whole: f64) -> f64 {
 
 /// A point uniform strictly inside (a, b): never on a bin edge or a region
 /// bound, so a T_middle draw has m1 < d < m2 whatever the rounding.
+/// A piece of no length (only a box whose measure underflows gives one) yields its start.
+#[inline]
 fn open_draw((a, b): (f64, f64), rng: &mut Pcg32) -> f64 {
     // The midpoints of 2⁵³ equal cells of [0, 1): uniform on (0, 1).
     let u = (rng.next_bits53() as f64 + 0.5) * UNIT;
     let x = a + u * (b - a);
-    if x <= a {
-        a.next_up()
-    } else if x >= b {
-        b.next_down()
-    } else {
+    if a < x && x < b {
         x
+    } else if b <= a.next_up() {
+        a
+    } else if x <= a {
+        a.next_up()
+    } else {
+        b.next_down()
     }
 }
 
@@ -316,13 +334,13 @@ mod tests {
         // strips 0.025 wide. Edge bin (ix 9, iy 5): [0.4, 0.5) × [0, 0.1) ∩ shell =
         // [0.4, 0.425) × [0, 0.1): 0.0025. Corner bin (9, 9): [0.4, 0.425)²: 0.000625.
         let space = Space::new(&Config::paper_navigation(0.5));
-        let cover = Cover::new(&space, Shape::of(&space, regions(0.4, 0.425, 0.5), Part::Region(Region::Middle)));
+        let cover = Cover::new(&space, Shape::of(&space, regions(0.4, 0.425, 0.5), Part::Region(Region::Middle)), &[0.01; 100]);
         assert!((cover.measure(9, 5) - 0.0025).abs() < 1e-15);
         assert!((cover.measure(9, 9) - 0.025 * 0.025).abs() < 1e-15);
         assert_eq!(cover.measure(5, 5), 0.0);
         assert_eq!(cover.measure(8, 5), 0.0);
         // Total: the shell's area 4·(0.425² − 0.4²) = 0.0825.
-        let m = cover.masses(&[0.01; 100]);
+        let m = cover.masses;
         assert!((m.area - 0.0825).abs() < 1e-14, "{}", m.area);
         // Uniform p = 1/100 per bin of area 0.01: p-mass = area / box area.
         assert!((m.priority - 0.0825).abs() < 1e-14, "{}", m.priority);
@@ -332,7 +350,7 @@ mod tests {
     fn one_sided_interval_inside_one_bin() {
         // [0, 3], T_middle = [2.9, 2.925): all of it in bin 29, a quarter of the bin.
         let space = Space::new(&Config::paper_velocity());
-        let cover = Cover::new(&space, Shape::of(&space, regions(2.9, 2.925, 3.0), Part::Region(Region::Middle)));
+        let cover = Cover::new(&space, Shape::of(&space, regions(2.9, 2.925, 3.0), Part::Region(Region::Middle)), &[0.0; 30]);
         assert_eq!((cover.first, cover.end), (0, 30));
         assert!((cover.measure(29, 0) - 0.025).abs() < 1e-15);
         assert!((cover.fraction(29, 0) - 0.25).abs() < 1e-12);
@@ -345,15 +363,16 @@ mod tests {
     fn symmetric_sides_and_zero_measure_parts() {
         let space = Space::new(&Config { kind: SpaceKind::Symmetric1D, tau_min: -3.0, ..Config::paper_velocity() });
         let r = regions(1.0, 1.25, 3.0);
-        let side = |positive| Cover::new(&space, Shape::of(&space, r, Part::MiddleSide { positive })).masses(&[0.0; 60]);
+        let masses = |regions, part| Cover::new(&space, Shape::of(&space, regions, part), &[0.0; 60]).masses;
+        let side = |positive| masses(r, Part::MiddleSide { positive });
         assert!((side(true).area - 0.25).abs() < 1e-12 && (side(false).area - 0.25).abs() < 1e-12);
         // Both sides make the whole of T_middle.
-        let middle = Cover::new(&space, Shape::of(&space, r, Part::Region(Region::Middle))).masses(&[0.0; 60]);
+        let middle = masses(r, Part::Region(Region::Middle));
         assert!((middle.area - 0.5).abs() < 1e-12);
         // Past d_max (every expansion done), T_middle is empty and T_easy the box.
         let done = regions(3.225, 3.375, 3.0);
-        assert_eq!(Cover::new(&space, Shape::of(&space, done, Part::Region(Region::Middle))).masses(&[0.0; 60]).area, 0.0);
-        let easy = Cover::new(&space, Shape::of(&space, done, Part::Region(Region::Easy))).masses(&[0.0; 60]);
+        assert_eq!(masses(done, Part::Region(Region::Middle)).area, 0.0);
+        let easy = masses(done, Part::Region(Region::Easy));
         assert!((easy.area - 6.0).abs() < 1e-12);
     }
 
@@ -361,7 +380,7 @@ mod tests {
     fn points_stay_strictly_inside_the_bin_and_the_shell() {
         let space = Space::new(&Config::paper_navigation(0.5));
         let shape = Shape::of(&space, regions(0.4, 0.425, 0.5), Part::Region(Region::Middle));
-        let cover = Cover::new(&space, shape);
+        let cover = Cover::new(&space, shape, &[0.01; 100]);
         let mut rng = Pcg32::from_seed_u64(3);
         for b in 0..100 {
             if cover.measure(b % 10, b / 10) == 0.0 {

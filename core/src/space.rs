@@ -89,11 +89,6 @@ impl Space {
         (((x - self.lo) / self.width + EDGE_EPSILON) as usize).min(self.per_axis - 1)
     }
 
-    /// The length of axis bin `k`'s part inside [a, b] (0 when they do not meet).
-    pub(crate) fn axis_overlap(&self, k: usize, (a, b): (f64, f64)) -> f64 {
-        let (start, end) = self.axis_interval(k);
-        (end.min(b) - start.max(a)).max(0.0)
-    }
 
     /// (ix, iy) of bin `b`.
     pub(crate) const fn split(&self, b: usize) -> (usize, usize) {
