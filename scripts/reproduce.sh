@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces a committed result set: ENV for EPOCHS epochs at the full default
 # config of that benchmark (SPEC §7), uniform sampling (MAML) and RMRL-GTS, seed 0
-# each; then each run's evaluation (SPEC §8) and an overlay of the learning curves.
+# each; then each run's evaluation (SPEC §8), an overlay of the learning curves
+# and the paired comparison (paired.md / paired.json).
 # Usage: scripts/reproduce.sh ENV EPOCHS   -> results/ENV-EPOCHS/
 #   scripts/reproduce.sh navigation 100
 #   scripts/reproduce.sh halfcheetah-vel 50
@@ -25,4 +26,6 @@ for strategy in uniform rmrl_gts; do
   "$bin" eval --run "$out/$strategy"
 done
 "$bin" compare --runs "$out/uniform" "$out/rmrl_gts" --out "$out/learning_curves"
+# SPEC §8's comparison; with one seed it has no interval and settles nothing.
+"$bin" paired --baseline "$out/uniform" --candidate "$out/rmrl_gts" --out "$out"
 echo "results in $out"

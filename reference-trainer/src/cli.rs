@@ -3,6 +3,7 @@
 use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation_summary, velocity_summary};
 use crate::plots;
+use crate::report;
 use crate::run::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
@@ -32,6 +33,22 @@ pub enum Command {
     Aggregate(AggregateArgs),
     /// Redraw a run's training figures (learning curve, training samples) from its CSVs.
     Plot(PlotArgs),
+    /// Compare two strategies over seeds, paired by seed: the paper's numbers beside
+    /// ours, per-seed differences, sign agreement, 95% bootstrap interval, verdict (SPEC §8).
+    Paired(PairedArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct PairedArgs {
+    /// Evaluated runs of the baseline strategy (MAML: uniform), one per seed.
+    #[arg(long, num_args = 1.., required = true)]
+    pub baseline: Vec<PathBuf>,
+    /// Evaluated runs of the candidate strategy, with the same seeds.
+    #[arg(long, num_args = 1.., required = true)]
+    pub candidate: Vec<PathBuf>,
+    /// Output folder: paired.json and paired.md.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -334,6 +351,24 @@ pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
     }
 }
 
+/// Compares two strategies' evaluated runs over seeds; returns the report.
+pub fn paired(args: &PairedArgs) -> CliResult<report::Report> {
+    let load = |dirs: &[PathBuf]| -> CliResult<report::Runs> {
+        dirs.iter()
+            .map(|dir| {
+                let files = RunFiles::new(dir);
+                Ok((load_state(&files)?.config, read_csv::<EvalRecord>(&files.eval)?))
+            })
+            .collect()
+    };
+    let report = report::compare(load(&args.baseline)?, load(&args.candidate)?)?;
+    fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    write_json(&args.out.join("paired.json"), &report)?;
+    let md = args.out.join("paired.md");
+    fs::write(&md, report.markdown()).map_err(io(&md))?;
+    Ok(report)
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> CliResult<()> {
     match cli.command {
@@ -353,6 +388,9 @@ pub fn run(cli: Cli) -> CliResult<()> {
         Command::Aggregate(args) => {
             aggregate(&args)?;
             println!("aggregate of {} runs in {}", args.runs.len(), args.out.display());
+        }
+        Command::Paired(args) => {
+            print!("{}", paired(&args)?.markdown());
         }
         Command::Plot(args) => {
             plot(&args)?;

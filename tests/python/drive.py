@@ -87,7 +87,8 @@ def main(path):
     scores = (C.c_double * N)()
     count = SIZE()
     difficulty = (C.c_double * 64)()
-    lib.rmrl_gts_bin_difficulty(engine, difficulty, 64, C.byref(count))
+    check(lib.rmrl_gts_bin_difficulty(engine, difficulty, 64, C.byref(count)) == OK, "bin difficulty")
+    check(count.value == 30 and abs(difficulty[0] - 0.05) < 1e-12 and abs(difficulty[29] - 2.95) < 1e-12, "bin centres")
     for epoch in range(12):
         check(lib.rmrl_gts_next_tasks(engine, epoch, tasks, N, C.byref(count)) == OK, "next_tasks")
         drawn = list(tasks[: count.value])
@@ -96,9 +97,10 @@ def main(path):
         else:
             regions = Regions()
             check(lib.rmrl_gts_regions(engine, C.byref(regions)) == OK, "regions")
-            easy = [t for t in drawn[: N // 2] if difficulty[min(int(t / 0.1), 29)] < regions.m1]
+            # Regions are intervals of difficulty (here d = v): each draw lies inside its own.
+            easy = [t for t in drawn[: N // 2] if t < regions.m1]
             check(len(easy) == N // 2, "T_easy gets floor(N/2) draws")
-            middle = [t for t in drawn[N // 2 :] if regions.m1 <= difficulty[min(int(t / 0.1), 29)] < regions.m2]
+            middle = [t for t in drawn[N // 2 :] if regions.m1 <= t < regions.m2]
             check(len(middle) == N - N // 2, "the rest come from T_middle")
         for i, t in enumerate(drawn):
             scores[i] = -abs(t - 0.8) * 30.0

@@ -1,0 +1,238 @@
+//! A comparison of two strategies over seeds, as SPEC §8 reports it: the
+//! paper's numbers beside ours (metrics of the seed-averaged scores), then
+//! per-seed paired differences, sign agreement, a 95% bootstrap interval and
+//! the verdict on the paper's claim.
+
+use crate::env::EnvKind;
+use crate::eval::{EvalRecord, SeedBand, average_over_seeds, navigation_summary, velocity_metrics};
+use crate::run::{RunConfig, StrategyName};
+use crate::stats::{Direction, Paired, Verdict, paired};
+use serde::Serialize;
+
+/// Where no test velocity up to 5.0 scores below 0, "the smallest v with a
+/// negative score" is taken as one grid step past the test range.
+const NO_NEGATIVE_V: f64 = 5.05;
+
+/// The paper's numbers for one metric (SPEC §8, N_epoch = 1000).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Reference {
+    pub maml: f64,
+    pub rmrl_gts: f64,
+}
+
+/// The metrics of one benchmark, by name, with the paper's numbers where it gives them.
+fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Reference>)> {
+    let r = |maml, rmrl_gts| Some(Reference { maml, rmrl_gts });
+    match env {
+        EnvKind::Navigation => {
+            let reference = match half_width {
+                0.5 => r(-204.40, -198.27),
+                1.0 => r(-173.42, -169.72),
+                2.0 => r(-149.85, -141.67),
+                _ => None,
+            };
+            vec![("mean_post", reference)]
+        }
+        EnvKind::AntVel => vec![
+            ("highest_score", r(87.41, 71.71)),
+            ("v_at_highest", r(0.65, 0.90)),
+            ("mean_0_3", r(44.51, 44.08)),
+            ("mean_0_5", r(-33.82, -15.30)),
+            ("variance_0_3", r(1168.51, 354.19)),
+            ("min_v_negative", r(2.50, 3.05)),
+        ],
+        EnvKind::HalfcheetahVel => vec![
+            ("highest_score", r(85.16, 73.46)),
+            ("v_at_highest", r(0.40, 0.85)),
+            ("mean_0_3", r(45.52, 42.73)),
+            ("mean_0_5", r(-27.46, -6.12)),
+            ("variance_0_3", r(748.09, 195.06)),
+            ("min_v_negative", r(2.75, 3.30)),
+        ],
+    }
+}
+
+/// The named metrics of one evaluation (after adaptation), in `metric_names` order.
+fn metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<f64> {
+    match config.env {
+        EnvKind::Navigation => vec![navigation_summary(records, config.half_width).mean_post],
+        _ => {
+            let curve: Vec<(f64, f64)> = records.iter().map(|r| (r.task_x, r.post)).collect();
+            let m = velocity_metrics(&curve);
+            vec![m.highest_score, m.v_at_highest, m.mean_0_3, m.mean_0_5, m.variance_0_3, m.min_v_negative.unwrap_or(NO_NEGATIVE_V)]
+        }
+    }
+}
+
+/// One metric's row of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    pub metric: &'static str,
+    pub paper: Option<Reference>,
+    /// The metric of the per-task mean over seeds, baseline and candidate.
+    pub baseline: f64,
+    pub candidate: f64,
+    pub baseline_per_seed: Vec<f64>,
+    pub candidate_per_seed: Vec<f64>,
+    /// The paired statistics; their verdict stands only where the paper makes a claim.
+    pub stats: Paired,
+}
+
+impl Row {
+    pub fn verdict(&self) -> Option<Verdict> {
+        self.paper.map(|_| self.stats.verdict)
+    }
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub env: EnvKind,
+    pub half_width: f64,
+    pub epochs: u32,
+    pub baseline: StrategyName,
+    pub candidate: StrategyName,
+    pub seeds: Vec<u64>,
+    pub rows: Vec<Row>,
+}
+
+/// Evaluated runs of one strategy: (config, records) per seed.
+pub type Runs = Vec<(RunConfig, Vec<EvalRecord>)>;
+
+/// Pairs `baseline` and `candidate` by seed and compares every metric.
+pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String> {
+    for runs in [&mut baseline, &mut candidate] {
+        runs.sort_by_key(|(c, _)| c.seed);
+    }
+    let first = &baseline.first().ok_or("no baseline run")?.0;
+    let same_setting = |c: &RunConfig| (c.env, c.epochs, c.half_width) == (first.env, first.epochs, first.half_width);
+    if !baseline.iter().chain(&candidate).all(|(c, _)| same_setting(c)) {
+        return Err("compare runs of one benchmark, N_epoch and training box".into());
+    }
+    let strategy = |runs: &Runs, side: &str| {
+        let s = runs.first().ok_or(format!("no {side} run"))?.0.strategy;
+        if runs.iter().all(|(c, _)| c.strategy == s) { Ok(s) } else { Err(format!("the {side} runs mix strategies")) }
+    };
+    let (baseline_strategy, candidate_strategy) = (strategy(&baseline, "baseline")?, strategy(&candidate, "candidate")?);
+    let seeds: Vec<u64> = baseline.iter().map(|(c, _)| c.seed).collect();
+    if candidate.iter().map(|(c, _)| c.seed).ne(seeds.iter().copied()) || seeds.windows(2).any(|w| w[0] == w[1]) {
+        return Err("baseline and candidate must have the same distinct seeds, one run each".into());
+    }
+    let averaged = |runs: &Runs| -> Result<Vec<f64>, String> {
+        let evals: Vec<Vec<EvalRecord>> = runs.iter().map(|(_, r)| r.clone()).collect();
+        let mean: Vec<EvalRecord> = average_over_seeds(&evals)?.iter().map(SeedBand::mean).collect();
+        Ok(metrics(first, &mean))
+    };
+    let per_seed = |runs: &Runs| -> Vec<Vec<f64>> { runs.iter().map(|(c, r)| metrics(c, r)).collect() };
+    let (base_mean, cand_mean) = (averaged(&baseline)?, averaged(&candidate)?);
+    let (base_seeds, cand_seeds) = (per_seed(&baseline), per_seed(&candidate));
+    // A paper claim exists for RMRL-GTS against MAML; other pairs get the statistics only.
+    let claimed = (baseline_strategy, candidate_strategy) == (StrategyName::Uniform, StrategyName::RmrlGts);
+    let rows = metric_names(first.env, first.half_width)
+        .into_iter()
+        .enumerate()
+        .map(|(i, (metric, paper))| {
+            let paper = paper.filter(|_| claimed);
+            let column = |seeds: &[Vec<f64>]| seeds.iter().map(|m| m[i]).collect::<Vec<f64>>();
+            let (b, c) = (column(&base_seeds), column(&cand_seeds));
+            let claim = paper.map_or(Direction::Higher, |p| Direction::of(p.maml, p.rmrl_gts));
+            Row { metric, paper, baseline: base_mean[i], candidate: cand_mean[i], stats: paired(&b, &c, claim), baseline_per_seed: b, candidate_per_seed: c }
+        })
+        .collect();
+    Ok(Report {
+        env: first.env,
+        half_width: first.half_width,
+        epochs: first.epochs,
+        baseline: baseline_strategy,
+        candidate: candidate_strategy,
+        seeds,
+        rows,
+    })
+}
+
+impl Report {
+    /// The report as a Markdown table.
+    pub fn markdown(&self) -> String {
+        let box_name = match self.env {
+            EnvKind::Navigation => format!("[-{0}, {0}]²", self.half_width),
+            _ => format!("v ∈ [0, {}]", self.half_width),
+        };
+        let (b, c) = (self.baseline.label(), self.candidate.label());
+        let mut out = format!(
+            "{}, training box {box_name}, N_epoch {}: {c} against {b}, seeds {:?}.\n\
+             Ours: the metric of the per-task mean over seeds (SPEC §8). Paper: N_epoch 1000.\n\
+             Differences are {c} − {b} per seed (same seed, same evaluation streams); the interval is a\n\
+             95% percentile bootstrap of their mean; the verdict is SPEC §8's.\n\n\
+             | metric | paper {b} | paper {c} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | verdict |\n\
+             |---|---|---|---|---|---|---|---|---|\n",
+            self.env.label(),
+            self.epochs,
+            self.seeds
+        );
+        for row in &self.rows {
+            let paper = |f: fn(&Reference) -> f64| row.paper.as_ref().map_or("—".into(), |p| format!("{:.2}", f(p)));
+            let differences: Vec<String> = row.stats.differences.iter().map(|d| format!("{d:+.2}")).collect();
+            let interval = if row.stats.interval_low.is_nan() {
+                "— (one seed)".into()
+            } else {
+                format!("[{:+.2}, {:+.2}]", row.stats.interval_low, row.stats.interval_high)
+            };
+            let (agreeing, verdict) = match row.verdict() {
+                Some(v) => (format!("{} of {}", row.stats.agreeing_seeds, row.stats.differences.len()), v.label()),
+                None => ("—".into(), "no claim"),
+            };
+            out += &format!(
+                "| {} | {} | {} | {:.2} | {:.2} | {} | {agreeing} | {interval} | {verdict} |\n",
+                row.metric,
+                paper(|p| p.maml),
+                paper(|p| p.rmrl_gts),
+                row.baseline,
+                row.candidate,
+                differences.join(" ")
+            );
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn runs(strategy: StrategyName, seeds: &[u64], offset: f64) -> Runs {
+        seeds
+            .iter()
+            .map(|&seed| {
+                let config = RunConfig { strategy, seed, ..RunConfig::for_env(EnvKind::Navigation) };
+                // Two test goals scoring (−10 − seed + offset, −20 − seed + offset): mean −15 − seed + offset.
+                let r = |x: f64, post: f64| EvalRecord { task_x: x, task_y: 0.0, pre: 0.0, post };
+                (config, vec![r(0.0, -10.0 - seed as f64 + offset), r(1.0, -20.0 - seed as f64 + offset)])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_uniform_gain_of_two_over_five_seeds_is_reproduced() {
+        let report = compare(runs(StrategyName::Uniform, &[0, 1, 2, 3, 4], 0.0), runs(StrategyName::RmrlGts, &[4, 3, 2, 1, 0], 2.0)).unwrap();
+        let row = &report.rows[0];
+        assert_eq!(row.metric, "mean_post");
+        // Seed-averaged: −15 − 2 = −17 for MAML, −15 for RMRL-GTS; paper at L = 0.5.
+        assert_eq!((row.baseline, row.candidate), (-17.0, -15.0));
+        assert_eq!(row.stats.differences, vec![2.0; 5]);
+        assert_eq!(row.verdict(), Some(Verdict::Reproduced));
+        assert!(report.markdown().contains("| mean_post | -204.40 | -198.27 | -17.00 | -15.00 | +2.00 +2.00 +2.00 +2.00 +2.00 | 5 of 5 | [+2.00, +2.00] | reproduced |"));
+    }
+
+    #[test]
+    fn unpaired_or_mixed_runs_are_refused() {
+        let base = || runs(StrategyName::Uniform, &[0, 1], 0.0);
+        assert!(compare(base(), runs(StrategyName::RmrlGts, &[0, 2], 0.0)).is_err());
+        let mut mixed = runs(StrategyName::RmrlGts, &[0, 1], 0.0);
+        mixed[1].0.strategy = StrategyName::Approach1;
+        assert!(compare(base(), mixed).is_err());
+        // A pair without a paper claim gets statistics but no verdict.
+        let report = compare(base(), runs(StrategyName::Approach1, &[0, 1], 1.0)).unwrap();
+        assert_eq!(report.rows[0].verdict(), None);
+        assert!(report.markdown().contains("no claim"));
+    }
+}

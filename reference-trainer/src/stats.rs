@@ -1,0 +1,173 @@
+//! SPEC §8's statistics: a comparison of two strategies over seeds, paired by
+//! seed (same training seed, same evaluation streams), and its verdict on a
+//! claim of the paper.
+
+use rmrl_gts_core::Pcg32;
+use serde::{Deserialize, Serialize};
+
+/// Resamples of the percentile bootstrap.
+pub const BOOTSTRAP_RESAMPLES: usize = 10_000;
+/// The bootstrap's own seed: a comparison is reproducible bit for bit.
+const BOOTSTRAP_SEED: u64 = 0x5eed_b007;
+
+/// Which way the paper says the candidate's metric differs from the baseline's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    Higher,
+    Lower,
+}
+
+impl Direction {
+    /// The direction of `candidate − baseline` in the paper's numbers.
+    pub fn of(baseline: f64, candidate: f64) -> Direction {
+        if candidate >= baseline { Direction::Higher } else { Direction::Lower }
+    }
+
+    fn agrees(self, difference: f64) -> bool {
+        match self {
+            Direction::Higher => difference > 0.0,
+            Direction::Lower => difference < 0.0,
+        }
+    }
+}
+
+/// SPEC §8: reproduced when the mean difference has the paper's sign and its
+/// 95% interval excludes 0; same direction, not settled, when only the sign
+/// matches; otherwise not reproduced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    Reproduced,
+    SameDirectionNotSettled,
+    NotReproduced,
+}
+
+impl Verdict {
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Reproduced => "reproduced",
+            Verdict::SameDirectionNotSettled => "same direction, not settled",
+            Verdict::NotReproduced => "not reproduced",
+        }
+    }
+}
+
+/// One metric compared over seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Paired {
+    /// candidate − baseline, one per seed, in seed order.
+    pub differences: Vec<f64>,
+    pub mean_difference: f64,
+    /// Seeds whose difference has the claimed sign.
+    pub agreeing_seeds: usize,
+    /// The 95% percentile-bootstrap interval of the mean difference; NaN with
+    /// fewer than two seeds, where no interval exists.
+    pub interval_low: f64,
+    pub interval_high: f64,
+    pub claim: Direction,
+    pub verdict: Verdict,
+}
+
+/// Compares per-seed values (`baseline[i]` and `candidate[i]` from seed i).
+pub fn paired(baseline: &[f64], candidate: &[f64], claim: Direction) -> Paired {
+    assert_eq!(baseline.len(), candidate.len(), "paired values come in pairs");
+    let differences: Vec<f64> = candidate.iter().zip(baseline).map(|(c, b)| c - b).collect();
+    let mean_difference = mean(&differences);
+    let (interval_low, interval_high) = bootstrap_interval(&differences, BOOTSTRAP_RESAMPLES);
+    let excludes_zero = interval_low > 0.0 || interval_high < 0.0;
+    let verdict = match (claim.agrees(mean_difference), excludes_zero) {
+        (true, true) => Verdict::Reproduced,
+        (true, false) => Verdict::SameDirectionNotSettled,
+        (false, _) => Verdict::NotReproduced,
+    };
+    Paired {
+        agreeing_seeds: differences.iter().filter(|&&d| claim.agrees(d)).count(),
+        differences,
+        mean_difference,
+        interval_low,
+        interval_high,
+        claim,
+        verdict,
+    }
+}
+
+fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// The 2.5% and 97.5% quantiles of the mean of `values` resampled with
+/// replacement `resamples` times (nearest-rank quantiles of the sorted means).
+pub fn bootstrap_interval(values: &[f64], resamples: usize) -> (f64, f64) {
+    let n = values.len();
+    if n < 2 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = Pcg32::from_seed_u64(BOOTSTRAP_SEED);
+    let mut means: Vec<f64> = (0..resamples)
+        .map(|_| {
+            let sum: f64 = (0..n).map(|_| values[((rng.next_unit() * n as f64) as usize).min(n - 1)]).sum();
+            sum / n as f64
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    let rank = |q: f64| means[((q * resamples as f64).ceil() as usize).clamp(1, resamples) - 1];
+    (rank(0.025), rank(0.975))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consistent_gains_are_reproduced() {
+        // Differences 1, 2, 3, 4, 5: mean 3; every resampled mean lies in [1, 5].
+        let p = paired(&[0.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0], Direction::Higher);
+        assert_eq!(p.differences, vec![1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!((p.mean_difference, p.agreeing_seeds), (3.0, 5));
+        assert!(1.0 <= p.interval_low && p.interval_low < 3.0 && 3.0 < p.interval_high && p.interval_high <= 5.0);
+        assert_eq!(p.verdict, Verdict::Reproduced);
+        // The same numbers against a claim of "lower" are not reproduced.
+        assert_eq!(paired(&[0.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0], Direction::Lower).verdict, Verdict::NotReproduced);
+    }
+
+    #[test]
+    fn a_sign_without_a_clear_interval_is_not_settled() {
+        // Mean 0.1 > 0 but two seeds disagree strongly: the interval holds 0.
+        let p = paired(&[0.0; 5], &[-1.0, 1.0, 2.0, -2.0, 0.5], Direction::Higher);
+        assert!((p.mean_difference - 0.1).abs() < 1e-15);
+        assert_eq!(p.agreeing_seeds, 3);
+        assert!(p.interval_low < 0.0 && p.interval_high > 0.0);
+        assert_eq!(p.verdict, Verdict::SameDirectionNotSettled);
+    }
+
+    #[test]
+    fn one_seed_gives_no_interval_and_never_a_reproduction() {
+        let p = paired(&[-10.0], &[-5.0], Direction::Higher);
+        assert!(p.interval_low.is_nan() && p.interval_high.is_nan());
+        assert_eq!(p.verdict, Verdict::SameDirectionNotSettled);
+    }
+
+    #[test]
+    fn equal_differences_give_a_point_interval() {
+        assert_eq!(bootstrap_interval(&[2.5; 4], 1000), (2.5, 2.5));
+    }
+
+    #[test]
+    fn the_interval_covers_the_true_mean_about_95_percent_of_the_time() {
+        // 400 samples of 30 values, mean 1 and spread 1 (uniform on [1 − √3, 1 + √3]):
+        // the percentile bootstrap covers the mean with probability near 0.95
+        // (a little less at n = 30). Binomial sd at 400 trials: 0.011; accept 0.90–0.98.
+        let mut rng = Pcg32::from_seed_u64(11);
+        let half = 3.0f64.sqrt();
+        let covered = (0..400)
+            .filter(|_| {
+                let values: Vec<f64> = (0..30).map(|_| 1.0 + half * (2.0 * rng.next_unit() - 1.0)).collect();
+                let (lo, hi) = bootstrap_interval(&values, 2000);
+                lo <= 1.0 && 1.0 <= hi
+            })
+            .count();
+        let rate = covered as f64 / 400.0;
+        assert!((0.90..=0.98).contains(&rate), "coverage {rate}");
+    }
+}
