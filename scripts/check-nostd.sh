@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Proves the core is no_std and allocation-free by building it twice:
 #  1. on the host, linked into a no_std staticlib with a panic handler and no
-#     global allocator (checks/nostd), with -C panic=abort;
+#     global allocator (checks/nostd, its own workspace with panic = "abort");
 #  2. for thumbv7em-none-eabihf (a target with no std at all), when rustup can
 #     install that target here. Where it cannot, step 1 stands alone and says so.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-cargo rustc -p rmrl-gts-nostd-check --release --quiet -- -C panic=abort
+cargo build --locked --manifest-path checks/nostd/Cargo.toml --release --quiet
 echo "no_std check: host staticlib without std or allocator built"
 target=thumbv7em-none-eabihf
 if ! rustup target list --installed 2>/dev/null | grep -qx "$target"; then
