@@ -142,13 +142,7 @@ impl Config {
 
     /// The paper's 2D-navigation setting: [−L, L]², N 20, N_epoch 200.
     pub const fn paper_navigation(half_width: f64) -> Self {
-        Config {
-            kind: SpaceKind::Symmetric2D,
-            tau_min: -half_width,
-            tau_max: half_width,
-            tasks_per_epoch: 20,
-            ..Config::paper_velocity()
-        }
+        Config { kind: SpaceKind::Symmetric2D, tau_min: -half_width, tau_max: half_width, tasks_per_epoch: 20, ..Config::paper_velocity() }
     }
 
     /// Checks every field; the first failure found is returned.

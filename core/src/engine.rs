@@ -131,7 +131,6 @@ impl Engine {
         self.schedule.map(|s| s.tau_mean()).ok_or(Error::NoRegions)
     }
 
-
     /// The region a task lies in now, by its difficulty. Until the schedule
     /// exists, and always for strategies without Approach I, the whole box is T_easy.
     pub fn region_of(&self, task: Point) -> Region {

@@ -94,9 +94,7 @@ impl Error {
             Error::InvalidSpaceKind => c"space kind must be one_sided_1d, symmetric_1d or symmetric_2d",
             Error::InvalidStrategy => c"strategy must be uniform, approach1, approach2 or rmrl_gts",
             Error::InvalidWeightMode => c"weight mode must be paper or weighted_mean",
-            Error::InvalidBox => {
-                c"task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)"
-            }
+            Error::InvalidBox => c"task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)",
             Error::InvalidBinWidth => c"bin width must be finite and > 0",
             Error::TooManyBins => c"box / bin width gives more bins per axis than MAX_BINS_PER_AXIS",
             Error::InvalidDelta => c"delta must lie in [0, 1]",

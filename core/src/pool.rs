@@ -22,7 +22,9 @@ pub(crate) enum Part {
     Whole,
     Region(Region),
     /// One side of 0 of T_middle, for symmetric 1D spaces.
-    MiddleSide { positive: bool },
+    MiddleSide {
+        positive: bool,
+    },
 }
 
 /// The pool's set: every used axis inside `outer`, and not every used axis

@@ -89,7 +89,6 @@ impl Space {
         (((x - self.lo) / self.width + EDGE_EPSILON) as usize).min(self.per_axis - 1)
     }
 
-
     /// (ix, iy) of bin `b`.
     pub(crate) const fn split(&self, b: usize) -> (usize, usize) {
         let (nx, _) = self.shape();
@@ -141,9 +140,7 @@ impl Space {
                 let rows = grid_rows(n);
                 let cols = n / rows;
                 let (r, c) = (j / cols, j % cols);
-                let cell = |i: usize, count: usize| {
-                    self.lo + (i as f64 + 0.5) * (self.hi - self.lo) / count as f64
-                };
+                let cell = |i: usize, count: usize| self.lo + (i as f64 + 0.5) * (self.hi - self.lo) / count as f64;
                 [cell(c, cols), cell(r, rows)]
             }
             _ if n == 1 => [0.5 * (self.lo + self.hi), 0.0],

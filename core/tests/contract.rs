@@ -117,19 +117,8 @@ fn every_error_has_a_distinct_message() {
 }
 
 fn any_config() -> impl Strategy2<Value = Config> {
-    (
-        0..3i32,
-        0..4i32,
-        0..2i32,
-        0.05f64..3.0,
-        0.02f64..0.5,
-        0.0f64..=1.0,
-        1u32..=64,
-        1u32..=60,
-        1u32..=12,
-        any::<u64>(),
-    )
-        .prop_map(|(kind, strategy, mode, top, width, delta, n, n_epoch, n_interval, seed)| {
+    (0..3i32, 0..4i32, 0..2i32, 0.05f64..3.0, 0.02f64..0.5, 0.0f64..=1.0, 1u32..=64, 1u32..=60, 1u32..=12, any::<u64>()).prop_map(
+        |(kind, strategy, mode, top, width, delta, n, n_epoch, n_interval, seed)| {
             let kind = SpaceKind::from_code(kind).unwrap();
             let tau_min = if kind == SpaceKind::OneSided1D { 0.0 } else { -top };
             Config {
@@ -145,7 +134,8 @@ fn any_config() -> impl Strategy2<Value = Config> {
                 n_interval,
                 seed,
             }
-        })
+        },
+    )
 }
 
 use proptest::strategy::Strategy as Strategy2;

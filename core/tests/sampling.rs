@@ -282,11 +282,7 @@ fn jitter_is_uniform_inside_the_chosen_bin() {
     }
     offsets.sort_by(f64::total_cmp);
     let n = offsets.len() as f64;
-    let d = offsets
-        .iter()
-        .enumerate()
-        .map(|(i, &x)| ((i + 1) as f64 / n - x).max(x - i as f64 / n))
-        .fold(0.0, f64::max);
+    let d = offsets.iter().enumerate().map(|(i, &x)| ((i + 1) as f64 / n - x).max(x - i as f64 / n)).fold(0.0, f64::max);
     assert!(d < 1.95 / n.sqrt(), "KS D = {d}");
 }
 
@@ -494,9 +490,8 @@ fn consecutive_seeds_give_independent_first_tasks() {
     // itself (engine v1) fails the pair test (χ² ≈ 200 on 99 dof at stream position 1).
     let seeds = 4000u64;
     let config = Config { strategy: Strategy::Uniform, ..Config::paper_velocity() };
-    let firsts: Vec<Vec<f64>> = (0..seeds)
-        .map(|seed| engine(Config { seed, ..config }).next_tasks(0).unwrap()[..4].iter().map(|t| t[0] / 3.0).collect())
-        .collect();
+    let firsts: Vec<Vec<f64>> =
+        (0..seeds).map(|seed| engine(Config { seed, ..config }).next_tasks(0).unwrap()[..4].iter().map(|t| t[0] / 3.0).collect()).collect();
     let cell = |u: f64, k: usize| ((u * k as f64) as usize).min(k - 1);
     for position in 0..4 {
         let mut marginal = vec![0u64; 20];

@@ -364,12 +364,7 @@ pub unsafe extern "C" fn rmrl_gts_get_config(engine: *const RmrlGtsEngine, out: 
 /// # Safety
 /// Pointers NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_shape(
-    engine: *const RmrlGtsEngine,
-    dim: *mut usize,
-    bins_x: *mut usize,
-    bins_y: *mut usize,
-) -> i32 {
+pub unsafe extern "C" fn rmrl_gts_shape(engine: *const RmrlGtsEngine, dim: *mut usize, bins_x: *mut usize, bins_y: *mut usize) -> i32 {
     guard(|| unsafe {
         let space = engine_ref(engine)?.space();
         let (nx, ny) = space.shape();
@@ -497,12 +492,7 @@ unsafe fn per_bin(
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_bin_difficulty(
-    engine: *const RmrlGtsEngine,
-    out: *mut f64,
-    capacity: usize,
-    count: *mut usize,
-) -> i32 {
+pub unsafe extern "C" fn rmrl_gts_bin_difficulty(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
     unsafe {
         per_bin(engine, out, capacity, count, |e, out| {
             for (b, o) in out.iter_mut().enumerate() {
@@ -527,12 +517,7 @@ pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64,
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_f_bar(
-    engine: *const RmrlGtsEngine,
-    out: *mut f64,
-    capacity: usize,
-    count: *mut usize,
-) -> i32 {
+pub unsafe extern "C" fn rmrl_gts_f_bar(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
     unsafe { per_bin(engine, out, capacity, count, |e, out| Ok(out.copy_from_slice(e.f_bar()))) }
 }
 
@@ -545,13 +530,7 @@ pub unsafe extern "C" fn rmrl_gts_f_bar(
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_p(
-    engine: *const RmrlGtsEngine,
-    region: i32,
-    out: *mut f64,
-    capacity: usize,
-    count: *mut usize,
-) -> i32 {
+pub unsafe extern "C" fn rmrl_gts_p(engine: *const RmrlGtsEngine, region: i32, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
     unsafe {
         per_bin(engine, out, capacity, count, |e, out| {
             let region: Option<Region> = Region::from_code(region)?;
@@ -574,12 +553,7 @@ pub unsafe extern "C" fn rmrl_gts_snapshot_len(engine: *const RmrlGtsEngine, len
 /// # Safety
 /// `buffer` NULL or valid for `capacity` bytes; others NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_save(
-    engine: *const RmrlGtsEngine,
-    buffer: *mut u8,
-    capacity: usize,
-    len: *mut usize,
-) -> i32 {
+pub unsafe extern "C" fn rmrl_gts_save(engine: *const RmrlGtsEngine, buffer: *mut u8, capacity: usize, len: *mut usize) -> i32 {
     guard(|| unsafe {
         let e = engine_ref(engine)?;
         checked_mut(len)?;

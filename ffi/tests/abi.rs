@@ -49,20 +49,10 @@ enum Call {
 
 fn any_call() -> impl Strategy<Value = Call> {
     prop_oneof![
-        (-2i8..3, 0usize..20, any::<bool>()).prop_map(|(epoch_offset, capacity, null_out)| Call::Next {
-            epoch_offset,
-            capacity,
-            null_out
+        (-2i8..3, 0usize..20, any::<bool>()).prop_map(|(epoch_offset, capacity, null_out)| Call::Next { epoch_offset, capacity, null_out }),
+        (-2i8..3, 0usize..300, 0u8..6, any::<bool>(), any::<bool>()).prop_map(|(epoch_offset, count, poison, null_scores, misalign)| {
+            Call::Record { epoch_offset, count, poison, null_scores, misalign }
         }),
-        (-2i8..3, 0usize..300, 0u8..6, any::<bool>(), any::<bool>()).prop_map(
-            |(epoch_offset, count, poison, null_scores, misalign)| Call::Record {
-                epoch_offset,
-                count,
-                poison,
-                null_scores,
-                misalign
-            }
-        ),
         (0u8..5, -1i32..5, 0usize..5000).prop_map(|(which, region, capacity)| Call::Query { which, region, capacity }),
         (proptest::option::of(0usize..4000), any::<bool>()).prop_map(|(flip, truncate)| Call::Restore { flip, truncate }),
     ]
@@ -88,7 +78,8 @@ fn perform(e: *mut RmrlGtsEngine, dim: usize, call: &Call, last_tasks: &mut Vec<
             }
             Call::Record { epoch_offset, count, poison, null_scores, misalign } => {
                 let n = if count > 280 { count } else { last_tasks.len() / dim };
-                let mut tasks: Vec<f64> = (0..n * dim + 1).map(|i| last_tasks.get(i % last_tasks.len().max(1)).copied().unwrap_or(0.0)).collect();
+                let mut tasks: Vec<f64> =
+                    (0..n * dim + 1).map(|i| last_tasks.get(i % last_tasks.len().max(1)).copied().unwrap_or(0.0)).collect();
                 let mut scores = vec![-1.5f64; n + 1];
                 match poison {
                     1 if n > 0 => scores[n / 2] = f64::NAN,

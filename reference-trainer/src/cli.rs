@@ -7,8 +7,8 @@ use crate::report;
 use crate::run::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
-use rmrl_gts_core::Space;
 use indicatif::{ProgressBar, ProgressStyle};
+use rmrl_gts_core::Space;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::fs;
@@ -329,7 +329,10 @@ pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
         evals.push(read_csv::<EvalRecord>(&files.eval)?);
     }
     let config = &configs[0];
-    if configs.iter().any(|c| (c.env, c.strategy, c.epochs, c.half_width) != (config.env, config.strategy, config.epochs, config.half_width)) {
+    if configs
+        .iter()
+        .any(|c| (c.env, c.strategy, c.epochs, c.half_width) != (config.env, config.strategy, config.epochs, config.half_width))
+    {
         return Err("aggregate runs of one benchmark, strategy, N_epoch and training box".into());
     }
     let band = average_over_seeds(&evals)?;

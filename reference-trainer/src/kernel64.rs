@@ -84,7 +84,18 @@ pub unsafe fn gemm(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[allow(clippy::too_many_arguments)]
-unsafe fn gemm_avx512(m: usize, k: usize, alpha: f32, a: *const f32, rsa: isize, csa: isize, b: *const f32, rsb: isize, beta: f32, c: *mut f32) {
+unsafe fn gemm_avx512(
+    m: usize,
+    k: usize,
+    alpha: f32,
+    a: *const f32,
+    rsa: isize,
+    csa: isize,
+    b: *const f32,
+    rsb: isize,
+    beta: f32,
+    c: *mut f32,
+) {
     let mut i = 0;
     while i + TILE_ROWS <= m {
         // SAFETY: rows i..i + TILE_ROWS are inside C and A.
@@ -112,7 +123,17 @@ unsafe fn gemm_avx512(m: usize, k: usize, alpha: f32, a: *const f32, rsa: isize,
 #[target_feature(enable = "avx512f")]
 #[inline]
 #[allow(clippy::too_many_arguments)]
-unsafe fn tile<const R: usize>(k: usize, alpha: f32, a: *const f32, rsa: isize, csa: isize, b: *const f32, rsb: isize, beta: f32, c: *mut f32) {
+unsafe fn tile<const R: usize>(
+    k: usize,
+    alpha: f32,
+    a: *const f32,
+    rsa: isize,
+    csa: isize,
+    b: *const f32,
+    rsb: isize,
+    beta: f32,
+    c: *mut f32,
+) {
     let mut acc = [[_mm512_setzero_ps(); 4]; R];
     for p in 0..k as isize {
         // SAFETY: row p of B and A[r, p] for r < R are inside the caller's buffers.
@@ -158,7 +179,9 @@ mod tests {
         };
         // Every remainder of the 6-row tile, inner dimensions 0 to 256.
         for (m, k) in [(1, 3), (5, 64), (6, 2), (7, 0), (11, 1), (13, 64), (64, 256), (256, 64)] {
-            for (ta, tb, alpha, beta) in [(false, false, 1.0, 0.0), (true, false, 1.0, 1.0), (false, true, 0.5, 0.0), (true, true, -1.0, -1.5)] {
+            for (ta, tb, alpha, beta) in
+                [(false, false, 1.0, 0.0), (true, false, 1.0, 1.0), (false, true, 0.5, 0.0), (true, true, -1.0, -1.5)]
+            {
                 let a: Vec<f32> = (0..m * k).map(|_| next()).collect();
                 let b: Vec<f32> = (0..k * WIDTH).map(|_| next()).collect();
                 // A[i, p] and B[p, j], plain (row-major) or as the transpose of row-major data.
@@ -171,7 +194,8 @@ mod tests {
                 for i in 0..m {
                     for j in 0..WIDTH {
                         let terms = (0..k).map(|p| {
-                            let (x, y) = (a[(i as isize * rsa + p as isize * csa) as usize], b[(p as isize * rsb + j as isize * csb) as usize]);
+                            let (x, y) =
+                                (a[(i as isize * rsa + p as isize * csa) as usize], b[(p as isize * rsb + j as isize * csb) as usize]);
                             (f64::from(x) * f64::from(y), f64::from(x).abs() * f64::from(y).abs())
                         });
                         let (sum, magnitude) = terms.fold((0.0, 0.0), |(s, m), (t, a)| (s + t, m + a));

@@ -335,12 +335,8 @@ mod tests {
         }
         assert!(worst < 1e-7 * scale.max(1.0), "meta-gradient error {worst:e} (scale {scale:e})");
         // The second-order term is not negligible here: the first-order gradient differs.
-        let first_order = task_mean(
-            steps
-                .iter()
-                .map(|s| policy.gradient(&s.inner.adapted, s.valid_objective(), &s.valid_forward))
-                .collect(),
-        );
+        let first_order =
+            task_mean(steps.iter().map(|s| policy.gradient(&s.inner.adapted, s.valid_objective(), &s.valid_forward)).collect());
         let gap = g.iter().zip(&first_order).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(gap > 1e3 * worst, "second-order term {gap:e} not resolved");
     }

@@ -4,9 +4,9 @@
 use crate::eval::{EvalRecord, SeedBand};
 use crate::trainer::{EpochRecord, TaskRecord};
 use plotters::prelude::*;
-use rmrl_gts_core::Space;
 use plotters::style::colors::colormaps::ViridisRGB;
 use plotters::style::{FontStyle, register_font};
+use rmrl_gts_core::Space;
 use std::path::Path;
 use std::sync::Once;
 
@@ -41,7 +41,12 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// Post-adaptation score over the 2D test grid, training box outlined (Fig. 9).
 pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, stem: &Path) -> PlotResult {
-    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, records: &[EvalRecord], half_width: f64, title: &str) -> PlotResult
+    fn draw<DB: DrawingBackend>(
+        area: DrawingArea<DB, plotters::coord::Shift>,
+        records: &[EvalRecord],
+        half_width: f64,
+        title: &str,
+    ) -> PlotResult
     where
         DB::ErrorType: 'static,
     {
@@ -63,14 +68,19 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
                 Rectangle::new([(r.task_x - cell, r.task_y - cell), (r.task_x + cell, r.task_y + cell)], color.filled())
             }))
             .map_err(err)?;
-        let box_corners = [(-half_width, -half_width), (half_width, -half_width), (half_width, half_width), (-half_width, half_width), (-half_width, -half_width)];
+        let box_corners = [
+            (-half_width, -half_width),
+            (half_width, -half_width),
+            (half_width, half_width),
+            (-half_width, half_width),
+            (-half_width, -half_width),
+        ];
         chart.draw_series(std::iter::once(PathElement::new(box_corners.to_vec(), RGBColor(0, 200, 0).stroke_width(3)))).map_err(err)?;
         colour_bar(&bar, lo, hi, "score after adaptation")?;
         area.present().map_err(err)
     }
     render!(stem, (720, 600), |a| draw(a, records, half_width, title))
 }
-
 
 /// A vertical viridis colour bar for values in [lo, hi].
 fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, lo: f64, hi: f64, label: &str) -> PlotResult
@@ -189,7 +199,11 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
         .enumerate()
         .map(|(i, (label, epochs))| {
             let (r, g, b) = Palette99::pick(i).rgb();
-            Line { label: label.clone(), color: RGBColor(r, g, b), points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect() }
+            Line {
+                label: label.clone(),
+                color: RGBColor(r, g, b),
+                points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect(),
+            }
         })
         .collect();
     let chart = LineChart {
@@ -244,7 +258,12 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
 /// engine's space (the velocity itself, or max(|x|, |y|) for 2D tasks),
 /// coloured by the post-adaptation score (the paper's Fig. 5).
 pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem: &Path) -> PlotResult {
-    fn draw<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, records: &[TaskRecord], space: &Space, title: &str) -> PlotResult
+    fn draw<DB: DrawingBackend>(
+        area: DrawingArea<DB, plotters::coord::Shift>,
+        records: &[TaskRecord],
+        space: &Space,
+        title: &str,
+    ) -> PlotResult
     where
         DB::ErrorType: 'static,
     {
@@ -264,7 +283,11 @@ pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem
         let y_desc = if space.dim() == 2 { "task difficulty max(|x|, |y|)" } else { "target velocity" };
         chart.configure_mesh().x_desc("epoch").y_desc(y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
         chart
-            .draw_series(records.iter().map(|r| Circle::new((f64::from(r.epoch), y_of(r)), 3, ViridisRGB::get_color_normalized(r.post, lo, hi).filled())))
+            .draw_series(
+                records
+                    .iter()
+                    .map(|r| Circle::new((f64::from(r.epoch), y_of(r)), 3, ViridisRGB::get_color_normalized(r.post, lo, hi).filled())),
+            )
             .map_err(err)?;
         colour_bar(&bar, lo, hi, "score after adaptation")?;
         area.present().map_err(err)

@@ -136,7 +136,15 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String
             let column = |seeds: &[Vec<f64>]| seeds.iter().map(|m| m[i]).collect::<Vec<f64>>();
             let (b, c) = (column(&base_seeds), column(&cand_seeds));
             let claim = paper.map_or(Direction::Higher, |p| Direction::of(p.maml, p.rmrl_gts));
-            Row { metric, paper, baseline: base_mean[i], candidate: cand_mean[i], stats: paired(&b, &c, claim), baseline_per_seed: b, candidate_per_seed: c }
+            Row {
+                metric,
+                paper,
+                baseline: base_mean[i],
+                candidate: cand_mean[i],
+                stats: paired(&b, &c, claim),
+                baseline_per_seed: b,
+                candidate_per_seed: c,
+            }
         })
         .collect();
     Ok(Report {
@@ -213,14 +221,17 @@ mod tests {
 
     #[test]
     fn a_uniform_gain_of_two_over_five_seeds_is_reproduced() {
-        let report = compare(runs(StrategyName::Uniform, &[0, 1, 2, 3, 4], 0.0), runs(StrategyName::RmrlGts, &[4, 3, 2, 1, 0], 2.0)).unwrap();
+        let report =
+            compare(runs(StrategyName::Uniform, &[0, 1, 2, 3, 4], 0.0), runs(StrategyName::RmrlGts, &[4, 3, 2, 1, 0], 2.0)).unwrap();
         let row = &report.rows[0];
         assert_eq!(row.metric, "mean_post");
         // Seed-averaged: −15 − 2 = −17 for MAML, −15 for RMRL-GTS; paper at L = 0.5.
         assert_eq!((row.baseline, row.candidate), (-17.0, -15.0));
         assert_eq!(row.stats.differences, vec![2.0; 5]);
         assert_eq!(row.verdict(), Some(Verdict::Reproduced));
-        assert!(report.markdown().contains("| mean_post | -204.40 | -198.27 | -17.00 | -15.00 | +2.00 +2.00 +2.00 +2.00 +2.00 | 5 of 5 | [+2.00, +2.00] | reproduced |"));
+        assert!(report.markdown().contains(
+            "| mean_post | -204.40 | -198.27 | -17.00 | -15.00 | +2.00 +2.00 +2.00 +2.00 +2.00 | 5 of 5 | [+2.00, +2.00] | reproduced |"
+        ));
     }
 
     #[test]

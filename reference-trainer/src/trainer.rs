@@ -100,7 +100,14 @@ struct TaskTimes {
 }
 
 /// Samples, adapts and re-samples one task: its meta-step share and its record.
-fn task_step(config: &RunConfig, policy: &Policy, theta: &[Real], epoch: u32, index: usize, task: Point) -> (TaskStep<Real>, TaskRecord, TaskTimes) {
+fn task_step(
+    config: &RunConfig,
+    policy: &Policy,
+    theta: &[Real],
+    epoch: u32,
+    index: usize,
+    task: Point,
+) -> (TaskStep<Real>, TaskRecord, TaskTimes) {
     let h = &config.hyper;
     let (kind, episodes, horizon) = (config.env, config.episodes, config.horizon);
     let clock = Instant::now();
@@ -110,7 +117,8 @@ fn task_step(config: &RunConfig, policy: &Policy, theta: &[Real], epoch: u32, in
     let inner = Inner::new(policy, theta, train, h);
     let inner_time = clock.elapsed();
     let clock = Instant::now();
-    let valid = sample(kind, policy, &inner.adapted, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Valid));
+    let valid =
+        sample(kind, policy, &inner.adapted, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Valid));
     sampling += clock.elapsed();
     let record = TaskRecord { epoch, task_x: task[0], task_y: task[1], pre: inner.train.mean_return(), post: valid.mean_return() };
     let times = TaskTimes { sampling, physics: inner.train.env_time + valid.env_time, inner: inner_time };

@@ -5,7 +5,15 @@ use rmrl_gts_trainer::cli::{AggregateArgs, EvalArgs, RunFiles, TrainArgs, aggreg
 use std::path::PathBuf;
 
 fn tiny(out: PathBuf) -> TrainArgs {
-    TrainArgs { out, epochs: Some(4), tasks: Some(4), episodes: Some(3), horizon: Some(20), checkpoint_every: Some(2), ..Default::default() }
+    TrainArgs {
+        out,
+        epochs: Some(4),
+        tasks: Some(4),
+        episodes: Some(3),
+        horizon: Some(20),
+        checkpoint_every: Some(2),
+        ..Default::default()
+    }
 }
 
 #[test]

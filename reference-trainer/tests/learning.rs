@@ -19,12 +19,7 @@ fn assert_learns(strategy: StrategyName) {
     let r = run(strategy, 0, 12);
     let (first, last) = (&r[0], r.last().unwrap());
     assert!(r.iter().all(|e| e.accepted), "{strategy:?}: every meta-step within the trust region");
-    assert!(
-        last.mean_post > last.mean_pre + 5.0,
-        "{strategy:?}: adaptation helps: pre {:.1}, post {:.1}",
-        last.mean_pre,
-        last.mean_post
-    );
+    assert!(last.mean_post > last.mean_pre + 5.0, "{strategy:?}: adaptation helps: pre {:.1}, post {:.1}", last.mean_pre, last.mean_post);
     assert!(
         last.mean_post > first.mean_post + 50.0,
         "{strategy:?}: meta-training helps: epoch 0 post {:.1}, last post {:.1}",
