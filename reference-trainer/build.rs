@@ -2,9 +2,9 @@
 //! an rpath to MUJOCO_DYNAMIC_LINK_DIR (set by .cargo/config.toml): no LD_LIBRARY_PATH.
 fn main() {
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
-    if std::env::var_os("CARGO_FEATURE_MUJOCO").is_some() {
-        if let Ok(dir) = std::env::var("MUJOCO_DYNAMIC_LINK_DIR") {
-            println!("cargo::rustc-link-arg=-Wl,-rpath,{dir}");
-        }
+    if std::env::var_os("CARGO_FEATURE_MUJOCO").is_some()
+        && let Ok(dir) = std::env::var("MUJOCO_DYNAMIC_LINK_DIR")
+    {
+        println!("cargo::rustc-link-arg=-Wl,-rpath,{dir}");
     }
 }

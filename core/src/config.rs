@@ -185,7 +185,7 @@ impl Config {
 /// instead of overflowing.
 pub(crate) fn bins_per_axis(lo: f64, hi: f64, width: f64) -> usize {
     let ratio = (hi - lo) / width;
-    if !(ratio < (MAX_BINS_PER_AXIS + 1) as f64) {
+    if ratio.is_nan() || ratio >= (MAX_BINS_PER_AXIS + 1) as f64 {
         return usize::MAX;
     }
     let n = libm::ceil(ratio - crate::space::EDGE_EPSILON);

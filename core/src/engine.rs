@@ -74,10 +74,10 @@ impl Engine {
         if epoch != self.epoch {
             return Err(Error::WrongEpoch);
         }
-        if let Some(schedule) = self.schedule.as_mut() {
-            if schedule.expands_at(&self.config, epoch) {
-                schedule.expansions += 1;
-            }
+        if let Some(schedule) = self.schedule.as_mut()
+            && schedule.expands_at(&self.config, epoch)
+        {
+            schedule.expansions += 1;
         }
         self.draw(epoch);
         self.awaiting_record = true;

@@ -88,7 +88,7 @@ impl Schedule {
     /// Whether the regions expand at the start of `epoch`.
     pub(crate) fn expands_at(&self, config: &Config, epoch: u32) -> bool {
         let first = Self::first_expansion_epoch(config);
-        self.expansions < config.n_interval && epoch >= first && (epoch - first) % Self::n_batch(config) == 0
+        self.expansions < config.n_interval && epoch >= first && (epoch - first).is_multiple_of(Self::n_batch(config))
     }
 
     /// m1 and m2 after the expansions applied so far: m1 = τ_mean and

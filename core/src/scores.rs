@@ -62,7 +62,7 @@ impl ScoreTable {
         let f = &self.f[..n];
         let (lo, hi) = f.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
         let range = hi - lo;
-        let flat = !(range > FLAT_RANGE * lo.abs().max(hi.abs()).max(1.0));
+        let flat = range.is_nan() || range <= FLAT_RANGE * lo.abs().max(hi.abs()).max(1.0);
         for (f_bar, f) in self.f_bar[..n].iter_mut().zip(&self.f[..n]) {
             // f ≤ hi and rounding is monotone, so the quotient never exceeds 1.
             *f_bar = if flat { 0.0 } else { (f - lo) / range };
@@ -99,13 +99,13 @@ fn fill(space: &Space, f: &mut [f64], counts: &[u32]) {
     let axis = &axis[..nx];
     let mut known = [false; MAX_BINS_PER_AXIS];
     let mut row_filled = [false; MAX_BINS_PER_AXIS];
-    for iy in 0..ny {
+    for (iy, filled) in row_filled[..ny].iter_mut().enumerate() {
         let row = iy * nx..(iy + 1) * nx;
         for (k, &c) in known.iter_mut().zip(&counts[row.clone()]) {
             *k = c > 0;
         }
-        row_filled[iy] = known[..nx].contains(&true);
-        if row_filled[iy] && known[..nx].contains(&false) {
+        *filled = known[..nx].contains(&true);
+        if *filled && known[..nx].contains(&false) {
             fill_line(axis, &mut f[row], &known[..nx]);
         }
     }
@@ -170,8 +170,8 @@ mod tests {
         t.rebuild(&s, mode);
         assert_eq!(&t.f_bar[..4], &[0.0, 0.25, 0.5, 1.0]);
         let expected = [1.0 / 2.25, 0.75 / 2.25, 0.5 / 2.25, 0.0];
-        for b in 0..4 {
-            assert!((t.p[b] - expected[b]).abs() < 1e-15);
+        for (p, e) in t.p[..4].iter().zip(expected) {
+            assert!((p - e).abs() < 1e-15);
         }
     }
 

@@ -154,7 +154,7 @@ impl Space {
 
 /// k of the k × m epoch-0 grid: the largest divisor of n not above √n.
 pub(crate) fn grid_rows(n: usize) -> usize {
-    (1..=n).take_while(|k| k * k <= n).filter(|k| n % k == 0).last().unwrap_or(1)
+    (1..=n).take_while(|k| k * k <= n).filter(|k| n.is_multiple_of(*k)).last().unwrap_or(1)
 }
 
 #[cfg(test)]

@@ -446,9 +446,10 @@ fn uniform_draws_from_a_shell_follow_its_area_law() {
     let mut counts = vec![0u64; expected.len()];
     let mut cdf = Vec::new();
     for e in &mut engines {
-        for t in e.next_tasks(1).unwrap()[10..].to_vec() {
-            counts[e.space().bin_of(t)] += 1;
-            let d = e.space().difficulty(t);
+        let space = *e.space();
+        for &t in &e.next_tasks(1).unwrap()[10..] {
+            counts[space.bin_of(t)] += 1;
+            let d = space.difficulty(t);
             cdf.push((d * d - r.m1 * r.m1) / (r.m2 * r.m2 - r.m1 * r.m1));
         }
     }

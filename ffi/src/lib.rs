@@ -341,10 +341,10 @@ pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *m
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_free(engine: *mut RmrlGtsEngine) {
     let _ = guard(|| unsafe {
-        if let Ok(p) = checked_mut(engine) {
-            if (*p).heap {
-                drop(Box::from_raw(p));
-            }
+        if let Ok(p) = checked_mut(engine)
+            && (*p).heap
+        {
+            drop(Box::from_raw(p));
         }
         Ok(())
     });
@@ -509,7 +509,12 @@ pub unsafe extern "C" fn rmrl_gts_bin_difficulty(engine: *const RmrlGtsEngine, o
 /// See `per_bin`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
-    unsafe { per_bin(engine, out, capacity, count, |e, out| Ok(out.copy_from_slice(e.f()))) }
+    unsafe {
+        per_bin(engine, out, capacity, count, |e, out| {
+            out.copy_from_slice(e.f());
+            Ok(())
+        })
+    }
 }
 
 /// Each bin's f̄: min-max normalised f.
@@ -518,7 +523,12 @@ pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64,
 /// See `per_bin`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_f_bar(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
-    unsafe { per_bin(engine, out, capacity, count, |e, out| Ok(out.copy_from_slice(e.f_bar()))) }
+    unsafe {
+        per_bin(engine, out, capacity, count, |e, out| {
+            out.copy_from_slice(e.f_bar());
+            Ok(())
+        })
+    }
 }
 
 /// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code):

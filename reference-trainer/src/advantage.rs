@@ -57,7 +57,7 @@ pub fn baseline_values<F: Float>(batch: &Batch<F>, returns: &[f64]) -> Vec<f64> 
 }
 
 /// GAE(γ, λ) against `values` (the value after an episode's last step is 0),
-/// then normalised with the batch mean M: (A − M[A]) / (√M[(A − M[A])²] + 1e-8).
+/// then normalised with the batch mean M: (A − M\[A\]) / (√M\[(A − M\[A\])²\] + 1e-8).
 pub fn advantages<F: Float>(batch: &Batch<F>, values: &[f64], gamma: f64, lambda: f64) -> Vec<f64> {
     let mut adv = vec![0.0; batch.rewards.len()];
     for e in &batch.episodes {

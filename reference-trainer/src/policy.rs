@@ -58,7 +58,7 @@ pub struct Scratch<F> {
     next: Mat<F>,
 }
 
-/// K[m][j][i] = Σ_t x̃_tm (1 − h_tj²) δ_ti for the first layer's input x̃ = [s, 1],
+/// K\[m\]\[j\]\[i\] = Σ_t x̃_tm (1 − h_tj²) δ_ti for the first layer's input x̃ = [s, 1],
 /// its activations h and the second layer's δ of a fixed gradient pass. With it,
 /// the two terms of the HVP that pair a direction in W₁, W₂ with the fixed
 /// backward pass cost (d+1)·h₁·h₂ each instead of N·h₁·h₂ (two of the six

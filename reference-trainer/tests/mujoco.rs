@@ -66,7 +66,7 @@ fn parity(robot: Robot, target: f64) {
     assert_eq!(py.mujoco, "3.17.0");
     let mut env = Velocity::new(robot, target).unwrap();
     let model = robot.model().unwrap();
-    env.set_state(&model.qpos0().to_vec(), &vec![0.0; env.data().qvel().len()]);
+    env.set_state(model.qpos0(), &vec![0.0; env.data().qvel().len()]);
     let mut obs = vec![0.0; robot.obs_dim()];
     let dt = 5.0 * py.timestep;
     for (k, (a, s)) in acts.iter().zip(&py.states).enumerate() {
@@ -120,7 +120,7 @@ fn ant_terminates_outside_its_torso_height_range() {
     for (z, done) in [(0.55, false), (1.5, true), (-3.0, true)] {
         let mut qpos = model.qpos0().to_vec();
         qpos[2] = z;
-        env.set_state(&qpos, &vec![0.0; 14]);
+        env.set_state(&qpos, &[0.0; 14]);
         let (reward, d) = env.step(&zero, &mut obs);
         assert_eq!(d, done, "torso z {z}");
         // The healthy bonus is paid only while healthy.

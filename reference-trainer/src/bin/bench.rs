@@ -3,7 +3,7 @@
 //! For the MuJoCo benchmarks it first measures env steps per second on one core
 //! against a bare mj_step loop on the same model, in the same run.
 //!
-//! Run: cargo run --release -p rmrl-gts-trainer [--features mujoco] --bin rmrl-gts-bench -- [ENV] [EPOCHS]
+//! Run: `cargo run --release -p rmrl-gts-trainer [--features mujoco] --bin rmrl-gts-bench -- [ENV] [EPOCHS]`
 //! ENV: navigation (default), halfcheetah-vel, ant-vel.
 //!
 //! `-- products` instead times the policy's batch products alone on one core
