@@ -1,6 +1,6 @@
 //! The engine: one value holding the whole curriculum state (SPEC §3, §6).
 
-use crate::pool::{Cover, Part, Shape, Weighting};
+use crate::pool::{Cover, DrawKey, Part, Shape, Weighting};
 use crate::rng::Pcg32;
 use crate::schedule::{Region, Regions, Schedule};
 use crate::scores::ScoreTable;
@@ -180,54 +180,52 @@ impl Engine {
         self.tasks.clear();
         if epoch == 0 && self.config.strategy.starts_with_grid() {
             for j in 0..n {
-                // Capacity was checked against MAX_TASKS by `Config::validate`.
-                let _ = self.tasks.push(self.space.grid_point(j, n));
+                let pushed = self.tasks.push(self.space.grid_point(j, n));
+                debug_assert!(pushed.is_ok(), "Config::validate keeps N within MAX_TASKS");
             }
             return;
         }
         let regions = self.region_bounds();
-        // At most three parts: T_easy and T_middle, whose symmetric 1D sides are two.
-        let mut covers: Vec<Cover, 3> = Vec::new();
-        for part in self.parts() {
-            let _ = covers.push(Cover::new(&self.space, Shape::of(&self.space, regions, part), &self.table.p));
+        let parts = self.parts();
+        let mut covers: Vec<Cover, MAX_PARTS> = Vec::new();
+        for &part in parts {
+            let pushed = covers.push(Cover::new(&self.space, Shape::of(&self.space, regions, part), &self.table.p));
+            debug_assert!(pushed.is_ok(), "parts() returns at most MAX_PARTS parts");
         }
-        let mut pools: Vec<Pool, MAX_TASKS> = Vec::new();
-        let _ = pools.resize(n, Pool { part: 0, weighting: Weighting::Area });
-        self.assign_pools(&covers, &mut pools);
-        // One sort of keys (pool, unit draw, slot) groups each pool's draws in
-        // increasing order, so a single sweep per pool places all of them.
-        let mut keys: Vec<u64, MAX_TASKS> = Vec::new();
+        let mut pools = [Pool { part: 0, weighting: Weighting::Area }; MAX_TASKS];
+        let pools = &mut pools[..n];
+        self.assign_pools(&covers, pools);
+        // One sort of keys groups each pool's draws in increasing order, so a single
+        // sweep per pool places all of them.
+        let mut keys: Vec<DrawKey, MAX_TASKS> = Vec::new();
         for (slot, pool) in pools.iter().enumerate() {
-            let _ = keys.push(pool.index() << 61 | self.rng.next_bits53() << 8 | slot as u64);
+            let pushed = keys.push(DrawKey::new(pool.index(), self.rng.next_bits53(), slot));
+            debug_assert!(pushed.is_ok(), "one key per slot, n ≤ MAX_TASKS");
         }
         keys.sort_unstable();
         let mut bins = [0u16; MAX_TASKS];
-        for run in keys.chunk_by(|a, b| a >> 61 == b >> 61) {
-            let pool = pools[(run[0] & 0xff) as usize];
+        for run in keys.chunk_by(|a, b| a.pool() == b.pool()) {
+            let pool = pools[run[0].slot()];
             let cover = &covers[pool.part as usize];
             cover.choose_bins(cover.masses.resolve(pool.weighting), &self.table.p, run, &mut bins);
         }
-        for (&bin, pool) in bins[..n].iter().zip(&pools) {
+        for (&bin, pool) in bins[..n].iter().zip(pools.iter()) {
             let task = covers[pool.part as usize].point_in(&self.space, bin as usize, &mut self.rng);
-            let _ = self.tasks.push(task);
+            let pushed = self.tasks.push(task);
+            debug_assert!(pushed.is_ok(), "n ≤ MAX_TASKS");
         }
     }
 
-    /// The parts of the box this epoch's draws can come from (SPEC §3's table).
-    fn parts(&self) -> Vec<Part, 3> {
-        let mut parts = Vec::new();
-        if self.config.strategy.restricts_regions() {
-            let _ = parts.push(Part::Region(Region::Easy));
-            if self.space.kind == SpaceKind::Symmetric1D {
-                let _ = parts.push(Part::MiddleSide { positive: true });
-                let _ = parts.push(Part::MiddleSide { positive: false });
-            } else {
-                let _ = parts.push(Part::Region(Region::Middle));
-            }
-        } else {
-            let _ = parts.push(Part::Whole);
+    /// The parts of the box this epoch's draws can come from (SPEC §3's table):
+    /// T_easy and T_middle, whose symmetric 1D sides are two; or the whole box.
+    fn parts(&self) -> &'static [Part] {
+        const REGIONS: [Part; 2] = [Part::Region(Region::Easy), Part::Region(Region::Middle)];
+        const SIDES: [Part; 3] = [Part::Region(Region::Easy), Part::MiddleSide { positive: true }, Part::MiddleSide { positive: false }];
+        match (self.config.strategy.restricts_regions(), self.space.kind) {
+            (false, _) => &[Part::Whole],
+            (true, SpaceKind::Symmetric1D) => &SIDES,
+            (true, _) => &REGIONS,
         }
-        parts
     }
 
     /// Which part and weighting each of the epoch's draws uses (SPEC §3's
@@ -283,8 +281,13 @@ struct Pool {
 }
 
 impl Pool {
-    /// A small integer naming the pool, the top three bits of a draw key.
+    /// A small integer naming the pool, below `MAX_POOLS`: the high bits of its draw keys.
     fn index(self) -> u64 {
         u64::from(self.part) << 1 | u64::from(self.weighting == Weighting::Priority)
     }
 }
+
+/// Parts of the box one epoch draws from, and pools (a part and a weighting).
+const MAX_PARTS: usize = 3;
+const MAX_POOLS: u64 = 2 * MAX_PARTS as u64;
+const _: () = assert!(MAX_POOLS <= 1 << DrawKey::POOL_BITS, "pool indices fit the key's pool field");

@@ -14,7 +14,7 @@
 use crate::rng::{Pcg32, UNIT};
 use crate::schedule::{Region, Regions};
 use crate::space::Space;
-use crate::{MAX_BINS_PER_AXIS, Point, SpaceKind};
+use crate::{MAX_BINS, MAX_BINS_PER_AXIS, MAX_TASKS, Point, SpaceKind};
 
 /// A part of the box named by the regions in force.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -102,6 +102,40 @@ pub(crate) enum Weighting {
     /// weight(b) = p(b)/|b|: p restricted to the pool.
     Priority,
 }
+
+/// One draw packed into a sort key: its pool (the high bits), 53 random bits
+/// (the unit draw that picks its bin) and its slot in the epoch (the low bits).
+/// Sorting the keys groups each pool's draws in increasing order of their unit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct DrawKey(u64);
+
+impl DrawKey {
+    const SLOT_BITS: u32 = 8;
+    const UNIT_BITS: u32 = 53;
+    pub(crate) const POOL_BITS: u32 = 64 - Self::UNIT_BITS - Self::SLOT_BITS;
+
+    pub(crate) fn new(pool: u64, bits53: u64, slot: usize) -> Self {
+        debug_assert!(pool < 1 << Self::POOL_BITS && bits53 < 1 << Self::UNIT_BITS && slot < 1 << Self::SLOT_BITS);
+        DrawKey(pool << (Self::UNIT_BITS + Self::SLOT_BITS) | bits53 << Self::SLOT_BITS | slot as u64)
+    }
+
+    pub(crate) fn pool(self) -> u64 {
+        self.0 >> (Self::UNIT_BITS + Self::SLOT_BITS)
+    }
+
+    /// The unit draw in [0, 1).
+    fn unit(self) -> f64 {
+        ((self.0 >> Self::SLOT_BITS) & ((1 << Self::UNIT_BITS) - 1)) as f64 * UNIT
+    }
+
+    pub(crate) fn slot(self) -> usize {
+        (self.0 & ((1 << Self::SLOT_BITS) - 1)) as usize
+    }
+}
+
+// The capacities the key and the bin indices silently depend on.
+const _: () = assert!(MAX_TASKS <= 1 << DrawKey::SLOT_BITS, "every slot fits the key's slot field");
+const _: () = assert!(MAX_BINS <= u16::MAX as usize + 1, "bin indices fit in u16");
 
 /// A shape laid over the bins: per axis bin, the length of its part inside
 /// the outer and the inner interval and those lengths over the bin's extent.
@@ -212,11 +246,10 @@ impl Cover {
         m
     }
 
-    /// Places a pool's draws, given as sorted keys (unit draw in bits 8..61,
-    /// slot in bits 0..8), by one sweep over the cumulative weights.
-    pub(crate) fn choose_bins(&self, (weighting, total): (Weighting, f64), p: &[f64], keys: &[u64], bins: &mut [u16]) {
-        let unit = |key: u64| ((key >> 8) & ((1 << 53) - 1)) as f64 * UNIT;
-        let slot = |key: u64| (key & 0xff) as usize;
+    /// Places a pool's draws, given as sorted keys, by one sweep over the
+    /// cumulative weights: `bins[slot]` gets each key's bin.
+    pub(crate) fn choose_bins(&self, (weighting, total): (Weighting, f64), p: &[f64], keys: &[DrawKey], bins: &mut [u16]) {
+        let (unit, slot) = (DrawKey::unit, DrawKey::slot);
         let (mut cumulative, mut next, mut last) = (0.0, 0, None);
         self.sweep(|b, ix, iy| {
             let w = self.weight(weighting, p, b, ix, iy);
