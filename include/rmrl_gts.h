@@ -10,64 +10,6 @@
 #include <stddef.h>
 #include <stdint.h>
 
-// The call succeeded.
-#define RMRL_GTS_OK 0
-
-// A required pointer was NULL.
-#define RMRL_GTS_ERR_NULL_POINTER 1
-
-// A pointer is not aligned for its type.
-#define RMRL_GTS_ERR_MISALIGNED 2
-
-// An internal error was caught at the boundary; the engine is unchanged.
-#define RMRL_GTS_ERR_INTERNAL 3
-
-#define RMRL_GTS_ERR_INVALID_SPACE_KIND 10
-
-#define RMRL_GTS_ERR_INVALID_STRATEGY 11
-
-#define RMRL_GTS_ERR_INVALID_WEIGHT_MODE 12
-
-#define RMRL_GTS_ERR_INVALID_BOX 13
-
-#define RMRL_GTS_ERR_INVALID_BIN_WIDTH 14
-
-#define RMRL_GTS_ERR_TOO_MANY_BINS 15
-
-#define RMRL_GTS_ERR_INVALID_DELTA 16
-
-#define RMRL_GTS_ERR_INVALID_TASK_COUNT 17
-
-#define RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY 18
-
-#define RMRL_GTS_ERR_INVALID_EPOCH_COUNT 19
-
-#define RMRL_GTS_ERR_INVALID_INTERVAL_COUNT 20
-
-#define RMRL_GTS_ERR_WRONG_EPOCH 21
-
-#define RMRL_GTS_ERR_OUT_OF_ORDER 22
-
-#define RMRL_GTS_ERR_LENGTH_MISMATCH 23
-
-#define RMRL_GTS_ERR_EMPTY_RECORD 24
-
-#define RMRL_GTS_ERR_LENGTH_OVER_CAPACITY 25
-
-#define RMRL_GTS_ERR_NON_FINITE_SCORE 26
-
-#define RMRL_GTS_ERR_TASK_OUTSIDE_BOX 27
-
-#define RMRL_GTS_ERR_BUFFER_TOO_SMALL 28
-
-#define RMRL_GTS_ERR_BAD_SNAPSHOT 29
-
-#define RMRL_GTS_ERR_SNAPSHOT_VERSION 30
-
-#define RMRL_GTS_ERR_NO_REGIONS 31
-
-#define RMRL_GTS_ERR_INVALID_REGION 32
-
 // [τmin, τmax] with 0 ≤ τmin; difficulty τ.
 #define RMRL_GTS_SPACE_ONE_SIDED_1D 0
 
@@ -104,6 +46,77 @@
 #define RMRL_GTS_MAX_BINS_PER_AXIS 64
 
 #define RMRL_GTS_MAX_SNAPSHOT_LEN 86134
+
+// The status every entry point returns: `RMRL_GTS_OK` (0) or the reason the
+// call was refused, in which case nothing was changed. Each value's comment
+// is the message `rmrl_gts_status_str` gives for it.
+enum RmrlGtsStatus
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : int32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  // ok
+  RMRL_GTS_OK = 0,
+  // a required pointer is NULL
+  RMRL_GTS_ERR_NULL_POINTER = 1,
+  // a pointer is not aligned for its type
+  RMRL_GTS_ERR_MISALIGNED = 2,
+  // internal error caught at the ABI boundary; the engine is unchanged
+  RMRL_GTS_ERR_INTERNAL = 3,
+  // space kind must be one_sided_1d, symmetric_1d or symmetric_2d
+  RMRL_GTS_ERR_INVALID_SPACE_KIND = 10,
+  // strategy must be uniform, approach1, approach2 or rmrl_gts
+  RMRL_GTS_ERR_INVALID_STRATEGY = 11,
+  // weight mode must be paper or weighted_mean
+  RMRL_GTS_ERR_INVALID_WEIGHT_MODE = 12,
+  // task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)
+  RMRL_GTS_ERR_INVALID_BOX = 13,
+  // bin width must be finite and > 0
+  RMRL_GTS_ERR_INVALID_BIN_WIDTH = 14,
+  // box / bin width gives more bins per axis than MAX_BINS_PER_AXIS
+  RMRL_GTS_ERR_TOO_MANY_BINS = 15,
+  // delta must lie in [0, 1]
+  RMRL_GTS_ERR_INVALID_DELTA = 16,
+  // tasks per epoch must be at least 1
+  RMRL_GTS_ERR_INVALID_TASK_COUNT = 17,
+  // tasks per epoch is above MAX_TASKS
+  RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY = 18,
+  // n_epoch must be at least 1
+  RMRL_GTS_ERR_INVALID_EPOCH_COUNT = 19,
+  // n_interval must be at least 1
+  RMRL_GTS_ERR_INVALID_INTERVAL_COUNT = 20,
+  // epoch is not the one the engine expects next
+  RMRL_GTS_ERR_WRONG_EPOCH = 21,
+  // calls must alternate: next_tasks(e), then record(e)
+  RMRL_GTS_ERR_OUT_OF_ORDER = 22,
+  // tasks and scores differ in length
+  RMRL_GTS_ERR_LENGTH_MISMATCH = 23,
+  // record needs at least one task
+  RMRL_GTS_ERR_EMPTY_RECORD = 24,
+  // more tasks than MAX_TASKS
+  RMRL_GTS_ERR_LENGTH_OVER_CAPACITY = 25,
+  // a score is NaN or infinite
+  RMRL_GTS_ERR_NON_FINITE_SCORE = 26,
+  // a task is not finite or lies outside the task box
+  RMRL_GTS_ERR_TASK_OUTSIDE_BOX = 27,
+  // output buffer is too small
+  RMRL_GTS_ERR_BUFFER_TOO_SMALL = 28,
+  // snapshot is truncated, corrupted or not an engine snapshot
+  RMRL_GTS_ERR_BAD_SNAPSHOT = 29,
+  // snapshot format version is not supported
+  RMRL_GTS_ERR_SNAPSHOT_VERSION = 30,
+  // no regions: the strategy restricts none, or epoch 0 is not recorded yet
+  RMRL_GTS_ERR_NO_REGIONS = 31,
+  // region must be all, easy, middle or difficult
+  RMRL_GTS_ERR_INVALID_REGION = 32,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum RmrlGtsStatus RmrlGtsStatus;
+#else
+typedef int32_t RmrlGtsStatus;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
 
 // An engine. Opaque: made by `rmrl_gts_new` or `rmrl_gts_init`.
 typedef struct RmrlGtsEngine RmrlGtsEngine;
@@ -157,7 +170,7 @@ const char *rmrl_gts_status_str(int32_t status);
 //
 // # Safety
 // `out` must be NULL or valid for a write of `RmrlGtsConfig`.
-int32_t rmrl_gts_config_default(struct RmrlGtsConfig *out);
+RmrlGtsStatus rmrl_gts_config_default(struct RmrlGtsConfig *out);
 
 // Bytes of caller memory `rmrl_gts_init` needs.
 size_t rmrl_gts_engine_size(void);
@@ -172,16 +185,16 @@ size_t rmrl_gts_engine_align(void);
 // # Safety
 // `memory` must be NULL or valid for writes of `size` bytes; `config` NULL or
 // valid; `out` NULL or valid for a write of one pointer.
-int32_t rmrl_gts_init(void *memory,
-                      size_t size,
-                      const struct RmrlGtsConfig *config,
-                      struct RmrlGtsEngine **out);
+RmrlGtsStatus rmrl_gts_init(void *memory,
+                            size_t size,
+                            const struct RmrlGtsConfig *config,
+                            struct RmrlGtsEngine **out);
 
 // Builds an engine on the heap; release it with `rmrl_gts_free`.
 //
 // # Safety
 // `config` NULL or valid; `out` NULL or valid for a write of one pointer.
-int32_t rmrl_gts_new(const struct RmrlGtsConfig *config, struct RmrlGtsEngine **out);
+RmrlGtsStatus rmrl_gts_new(const struct RmrlGtsConfig *config, struct RmrlGtsEngine **out);
 
 // Releases an engine made by `rmrl_gts_new`. NULL and engines made by
 // `rmrl_gts_init` are ignored.
@@ -194,22 +207,22 @@ void rmrl_gts_free(struct RmrlGtsEngine *engine);
 //
 // # Safety
 // Pointers NULL or valid.
-int32_t rmrl_gts_get_config(const struct RmrlGtsEngine *engine, struct RmrlGtsConfig *out);
+RmrlGtsStatus rmrl_gts_get_config(const struct RmrlGtsEngine *engine, struct RmrlGtsConfig *out);
 
 // Coordinates per task (1 or 2) and bins along x and y (ny = 1 in 1D).
 //
 // # Safety
 // Pointers NULL or valid.
-int32_t rmrl_gts_shape(const struct RmrlGtsEngine *engine,
-                       size_t *dim,
-                       size_t *bins_x,
-                       size_t *bins_y);
+RmrlGtsStatus rmrl_gts_shape(const struct RmrlGtsEngine *engine,
+                             size_t *dim,
+                             size_t *bins_x,
+                             size_t *bins_y);
 
 // The epoch the next `rmrl_gts_next_tasks` (or pending `rmrl_gts_record`) is for.
 //
 // # Safety
 // Pointers NULL or valid.
-int32_t rmrl_gts_epoch(const struct RmrlGtsEngine *engine, uint32_t *epoch);
+RmrlGtsStatus rmrl_gts_epoch(const struct RmrlGtsEngine *engine, uint32_t *epoch);
 
 // Draws epoch `epoch`'s tasks into `tasks`, which holds `capacity` tasks of
 // `dim` doubles each (x then y in 2D); writes the task count to `count`.
@@ -218,52 +231,55 @@ int32_t rmrl_gts_epoch(const struct RmrlGtsEngine *engine, uint32_t *epoch);
 //
 // # Safety
 // `tasks` NULL or valid for writes of `capacity · dim` doubles; others NULL or valid.
-int32_t rmrl_gts_next_tasks(struct RmrlGtsEngine *engine,
-                            uint32_t epoch,
-                            double *tasks,
-                            size_t capacity,
-                            size_t *count);
+RmrlGtsStatus rmrl_gts_next_tasks(struct RmrlGtsEngine *engine,
+                                  uint32_t epoch,
+                                  double *tasks,
+                                  size_t capacity,
+                                  size_t *count);
 
 // Records `count` tasks (`dim` doubles each) and their scores for epoch `epoch`.
 //
 // # Safety
 // `tasks` NULL or valid for `count · dim` doubles, `scores` for `count` doubles.
-int32_t rmrl_gts_record(struct RmrlGtsEngine *engine,
-                        uint32_t epoch,
-                        const double *tasks,
-                        const double *scores,
-                        size_t count);
+RmrlGtsStatus rmrl_gts_record(struct RmrlGtsEngine *engine,
+                              uint32_t epoch,
+                              const double *tasks,
+                              const double *scores,
+                              size_t count);
 
 // Approach I's regions in force (`RMRL_GTS_ERR_NO_REGIONS` for strategies
 // without Approach I, and before epoch 0 is recorded).
 //
 // # Safety
 // Pointers NULL or valid.
-int32_t rmrl_gts_regions(const struct RmrlGtsEngine *engine, struct RmrlGtsRegions *out);
+RmrlGtsStatus rmrl_gts_regions(const struct RmrlGtsEngine *engine, struct RmrlGtsRegions *out);
 
 // Each bin's centre difficulty d(centre).
 //
 // # Safety
 // See `per_bin`.
-int32_t rmrl_gts_bin_difficulty(const struct RmrlGtsEngine *engine,
-                                double *out,
-                                size_t capacity,
-                                size_t *count);
+RmrlGtsStatus rmrl_gts_bin_difficulty(const struct RmrlGtsEngine *engine,
+                                      double *out,
+                                      size_t capacity,
+                                      size_t *count);
 
 // Each bin's f: the epoch-weighted score, spline-filled where unsampled.
 //
 // # Safety
 // See `per_bin`.
-int32_t rmrl_gts_f(const struct RmrlGtsEngine *engine, double *out, size_t capacity, size_t *count);
+RmrlGtsStatus rmrl_gts_f(const struct RmrlGtsEngine *engine,
+                         double *out,
+                         size_t capacity,
+                         size_t *count);
 
 // Each bin's f̄: min-max normalised f.
 //
 // # Safety
 // See `per_bin`.
-int32_t rmrl_gts_f_bar(const struct RmrlGtsEngine *engine,
-                       double *out,
-                       size_t capacity,
-                       size_t *count);
+RmrlGtsStatus rmrl_gts_f_bar(const struct RmrlGtsEngine *engine,
+                             double *out,
+                             size_t capacity,
+                             size_t *count);
 
 // Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code):
 // p(b)·|b ∩ region|/|b|, renormalised, where |b ∩ region| is the length or
@@ -273,33 +289,33 @@ int32_t rmrl_gts_f_bar(const struct RmrlGtsEngine *engine,
 //
 // # Safety
 // See `per_bin`.
-int32_t rmrl_gts_p(const struct RmrlGtsEngine *engine,
-                   int32_t region,
-                   double *out,
-                   size_t capacity,
-                   size_t *count);
+RmrlGtsStatus rmrl_gts_p(const struct RmrlGtsEngine *engine,
+                         int32_t region,
+                         double *out,
+                         size_t capacity,
+                         size_t *count);
 
 // The length of the engine's snapshot now (at most `RMRL_GTS_MAX_SNAPSHOT_LEN`).
 //
 // # Safety
 // Pointers NULL or valid.
-int32_t rmrl_gts_snapshot_len(const struct RmrlGtsEngine *engine, size_t *len);
+RmrlGtsStatus rmrl_gts_snapshot_len(const struct RmrlGtsEngine *engine, size_t *len);
 
 // Saves the engine into `buffer` (`capacity` bytes); writes the length to `len`.
 //
 // # Safety
 // `buffer` NULL or valid for `capacity` bytes; others NULL or valid.
-int32_t rmrl_gts_save(const struct RmrlGtsEngine *engine,
-                      uint8_t *buffer,
-                      size_t capacity,
-                      size_t *len);
+RmrlGtsStatus rmrl_gts_save(const struct RmrlGtsEngine *engine,
+                            uint8_t *buffer,
+                            size_t capacity,
+                            size_t *len);
 
 // Replaces the engine's whole state (configuration included) by a snapshot.
 // A refused snapshot leaves the engine unchanged.
 //
 // # Safety
 // `buffer` NULL or valid for `len` bytes; `engine` NULL or valid.
-int32_t rmrl_gts_restore(struct RmrlGtsEngine *engine, const uint8_t *buffer, size_t len);
+RmrlGtsStatus rmrl_gts_restore(struct RmrlGtsEngine *engine, const uint8_t *buffer, size_t len);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -1,7 +1,7 @@
 //! C ABI of the RMRL-GTS curriculum engine: a thin shell over `rmrl-gts-core`.
 //!
-//! Every entry point returns an `int32_t` status (`RMRL_GTS_OK` = 0) and
-//! writes its answers through out-pointers. Every pointer is checked for NULL
+//! Every entry point returns an [`RmrlGtsStatus`] (an `int32_t`, `RMRL_GTS_OK`
+//! = 0) and writes its answers through out-pointers. Every pointer is checked for NULL
 //! and alignment, every code that comes from C is taken as an integer and
 //! checked, every body runs behind one panic guard, and a refused call leaves
 //! the engine exactly as it was. An engine is not thread-safe: one caller at
@@ -11,43 +11,134 @@
 //! `rmrl_gts_engine_size` / `rmrl_gts_engine_align` / `rmrl_gts_init` into
 //! caller memory (no allocation anywhere; nothing to release).
 
+#![warn(clippy::undocumented_unsafe_blocks)]
+
 use core::ffi::{CStr, c_char, c_void};
 use core::mem::{align_of, size_of};
 use core::slice;
 use rmrl_gts_core::{Config, Engine, Error, Region, SpaceKind, Strategy, WeightMode};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-/// The call succeeded.
-pub const RMRL_GTS_OK: i32 = 0;
-/// A required pointer was NULL.
-pub const RMRL_GTS_ERR_NULL_POINTER: i32 = 1;
-/// A pointer is not aligned for its type.
-pub const RMRL_GTS_ERR_MISALIGNED: i32 = 2;
-/// An internal error was caught at the boundary; the engine is unchanged.
-pub const RMRL_GTS_ERR_INTERNAL: i32 = 3;
-pub const RMRL_GTS_ERR_INVALID_SPACE_KIND: i32 = 10;
-pub const RMRL_GTS_ERR_INVALID_STRATEGY: i32 = 11;
-pub const RMRL_GTS_ERR_INVALID_WEIGHT_MODE: i32 = 12;
-pub const RMRL_GTS_ERR_INVALID_BOX: i32 = 13;
-pub const RMRL_GTS_ERR_INVALID_BIN_WIDTH: i32 = 14;
-pub const RMRL_GTS_ERR_TOO_MANY_BINS: i32 = 15;
-pub const RMRL_GTS_ERR_INVALID_DELTA: i32 = 16;
-pub const RMRL_GTS_ERR_INVALID_TASK_COUNT: i32 = 17;
-pub const RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY: i32 = 18;
-pub const RMRL_GTS_ERR_INVALID_EPOCH_COUNT: i32 = 19;
-pub const RMRL_GTS_ERR_INVALID_INTERVAL_COUNT: i32 = 20;
-pub const RMRL_GTS_ERR_WRONG_EPOCH: i32 = 21;
-pub const RMRL_GTS_ERR_OUT_OF_ORDER: i32 = 22;
-pub const RMRL_GTS_ERR_LENGTH_MISMATCH: i32 = 23;
-pub const RMRL_GTS_ERR_EMPTY_RECORD: i32 = 24;
-pub const RMRL_GTS_ERR_LENGTH_OVER_CAPACITY: i32 = 25;
-pub const RMRL_GTS_ERR_NON_FINITE_SCORE: i32 = 26;
-pub const RMRL_GTS_ERR_TASK_OUTSIDE_BOX: i32 = 27;
-pub const RMRL_GTS_ERR_BUFFER_TOO_SMALL: i32 = 28;
-pub const RMRL_GTS_ERR_BAD_SNAPSHOT: i32 = 29;
-pub const RMRL_GTS_ERR_SNAPSHOT_VERSION: i32 = 30;
-pub const RMRL_GTS_ERR_NO_REGIONS: i32 = 31;
-pub const RMRL_GTS_ERR_INVALID_REGION: i32 = 32;
+/// The status every entry point returns: `RMRL_GTS_OK` (0) or the reason the
+/// call was refused, in which case nothing was changed. Each value's comment
+/// is the message `rmrl_gts_status_str` gives for it.
+#[repr(i32)]
+#[allow(non_camel_case_types)] // The C names, spelled as hyper's `hyper_code` spells its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RmrlGtsStatus {
+    /// ok
+    RMRL_GTS_OK = 0,
+    /// a required pointer is NULL
+    RMRL_GTS_ERR_NULL_POINTER = 1,
+    /// a pointer is not aligned for its type
+    RMRL_GTS_ERR_MISALIGNED = 2,
+    /// internal error caught at the ABI boundary; the engine is unchanged
+    RMRL_GTS_ERR_INTERNAL = 3,
+    /// space kind must be one_sided_1d, symmetric_1d or symmetric_2d
+    RMRL_GTS_ERR_INVALID_SPACE_KIND = 10,
+    /// strategy must be uniform, approach1, approach2 or rmrl_gts
+    RMRL_GTS_ERR_INVALID_STRATEGY = 11,
+    /// weight mode must be paper or weighted_mean
+    RMRL_GTS_ERR_INVALID_WEIGHT_MODE = 12,
+    /// task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)
+    RMRL_GTS_ERR_INVALID_BOX = 13,
+    /// bin width must be finite and > 0
+    RMRL_GTS_ERR_INVALID_BIN_WIDTH = 14,
+    /// box / bin width gives more bins per axis than MAX_BINS_PER_AXIS
+    RMRL_GTS_ERR_TOO_MANY_BINS = 15,
+    /// delta must lie in [0, 1]
+    RMRL_GTS_ERR_INVALID_DELTA = 16,
+    /// tasks per epoch must be at least 1
+    RMRL_GTS_ERR_INVALID_TASK_COUNT = 17,
+    /// tasks per epoch is above MAX_TASKS
+    RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY = 18,
+    /// n_epoch must be at least 1
+    RMRL_GTS_ERR_INVALID_EPOCH_COUNT = 19,
+    /// n_interval must be at least 1
+    RMRL_GTS_ERR_INVALID_INTERVAL_COUNT = 20,
+    /// epoch is not the one the engine expects next
+    RMRL_GTS_ERR_WRONG_EPOCH = 21,
+    /// calls must alternate: next_tasks(e), then record(e)
+    RMRL_GTS_ERR_OUT_OF_ORDER = 22,
+    /// tasks and scores differ in length
+    RMRL_GTS_ERR_LENGTH_MISMATCH = 23,
+    /// record needs at least one task
+    RMRL_GTS_ERR_EMPTY_RECORD = 24,
+    /// more tasks than MAX_TASKS
+    RMRL_GTS_ERR_LENGTH_OVER_CAPACITY = 25,
+    /// a score is NaN or infinite
+    RMRL_GTS_ERR_NON_FINITE_SCORE = 26,
+    /// a task is not finite or lies outside the task box
+    RMRL_GTS_ERR_TASK_OUTSIDE_BOX = 27,
+    /// output buffer is too small
+    RMRL_GTS_ERR_BUFFER_TOO_SMALL = 28,
+    /// snapshot is truncated, corrupted or not an engine snapshot
+    RMRL_GTS_ERR_BAD_SNAPSHOT = 29,
+    /// snapshot format version is not supported
+    RMRL_GTS_ERR_SNAPSHOT_VERSION = 30,
+    /// no regions: the strategy restricts none, or epoch 0 is not recorded yet
+    RMRL_GTS_ERR_NO_REGIONS = 31,
+    /// region must be all, easy, middle or difficult
+    RMRL_GTS_ERR_INVALID_REGION = 32,
+}
+
+/// The ABI's own statuses; every other one is an engine error.
+const ABI_STATUSES: [RmrlGtsStatus; 4] = [
+    RmrlGtsStatus::RMRL_GTS_OK,
+    RmrlGtsStatus::RMRL_GTS_ERR_NULL_POINTER,
+    RmrlGtsStatus::RMRL_GTS_ERR_MISALIGNED,
+    RmrlGtsStatus::RMRL_GTS_ERR_INTERNAL,
+];
+
+/// The one mapping from the core's errors to the ABI's statuses.
+impl From<Error> for RmrlGtsStatus {
+    fn from(e: Error) -> Self {
+        use RmrlGtsStatus::*;
+        match e {
+            Error::InvalidSpaceKind => RMRL_GTS_ERR_INVALID_SPACE_KIND,
+            Error::InvalidStrategy => RMRL_GTS_ERR_INVALID_STRATEGY,
+            Error::InvalidWeightMode => RMRL_GTS_ERR_INVALID_WEIGHT_MODE,
+            Error::InvalidBox => RMRL_GTS_ERR_INVALID_BOX,
+            Error::InvalidBinWidth => RMRL_GTS_ERR_INVALID_BIN_WIDTH,
+            Error::TooManyBins => RMRL_GTS_ERR_TOO_MANY_BINS,
+            Error::InvalidDelta => RMRL_GTS_ERR_INVALID_DELTA,
+            Error::InvalidTaskCount => RMRL_GTS_ERR_INVALID_TASK_COUNT,
+            Error::TaskCountOverCapacity => RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY,
+            Error::InvalidEpochCount => RMRL_GTS_ERR_INVALID_EPOCH_COUNT,
+            Error::InvalidIntervalCount => RMRL_GTS_ERR_INVALID_INTERVAL_COUNT,
+            Error::WrongEpoch => RMRL_GTS_ERR_WRONG_EPOCH,
+            Error::OutOfOrder => RMRL_GTS_ERR_OUT_OF_ORDER,
+            Error::LengthMismatch => RMRL_GTS_ERR_LENGTH_MISMATCH,
+            Error::EmptyRecord => RMRL_GTS_ERR_EMPTY_RECORD,
+            Error::LengthOverCapacity => RMRL_GTS_ERR_LENGTH_OVER_CAPACITY,
+            Error::NonFiniteScore => RMRL_GTS_ERR_NON_FINITE_SCORE,
+            Error::TaskOutsideBox => RMRL_GTS_ERR_TASK_OUTSIDE_BOX,
+            Error::BufferTooSmall => RMRL_GTS_ERR_BUFFER_TOO_SMALL,
+            Error::BadSnapshot => RMRL_GTS_ERR_BAD_SNAPSHOT,
+            Error::SnapshotVersion => RMRL_GTS_ERR_SNAPSHOT_VERSION,
+            Error::NoRegions => RMRL_GTS_ERR_NO_REGIONS,
+            Error::InvalidRegion => RMRL_GTS_ERR_INVALID_REGION,
+        }
+    }
+}
+
+impl RmrlGtsStatus {
+    /// The status with this integer code, if any.
+    fn from_code(code: i32) -> Option<Self> {
+        ABI_STATUSES.into_iter().chain(Error::ALL.iter().map(|&e| e.into())).find(|&s| s as i32 == code)
+    }
+
+    /// The status's message, as its comment in the header states it.
+    fn message(self) -> &'static CStr {
+        match self {
+            RmrlGtsStatus::RMRL_GTS_OK => c"ok",
+            RmrlGtsStatus::RMRL_GTS_ERR_NULL_POINTER => c"a required pointer is NULL",
+            RmrlGtsStatus::RMRL_GTS_ERR_MISALIGNED => c"a pointer is not aligned for its type",
+            RmrlGtsStatus::RMRL_GTS_ERR_INTERNAL => c"internal error caught at the ABI boundary; the engine is unchanged",
+            engine => Error::ALL.iter().find(|&&e| RmrlGtsStatus::from(e) == engine).map_or(c"", |e| e.c_message()),
+        }
+    }
+}
 
 /// [τmin, τmax] with 0 ≤ τmin; difficulty τ.
 pub const RMRL_GTS_SPACE_ONE_SIDED_1D: i32 = 0;
@@ -116,84 +207,46 @@ pub struct RmrlGtsEngine {
     heap: bool,
 }
 
-enum Status {
-    NullPointer,
-    Misaligned,
-    Engine(Error),
-}
+type Outcome = Result<(), RmrlGtsStatus>;
 
-impl From<Error> for Status {
-    fn from(e: Error) -> Self {
-        Status::Engine(e)
-    }
-}
-
-type Outcome = Result<(), Status>;
-
-const fn error_code(e: Error) -> i32 {
-    match e {
-        Error::InvalidSpaceKind => RMRL_GTS_ERR_INVALID_SPACE_KIND,
-        Error::InvalidStrategy => RMRL_GTS_ERR_INVALID_STRATEGY,
-        Error::InvalidWeightMode => RMRL_GTS_ERR_INVALID_WEIGHT_MODE,
-        Error::InvalidBox => RMRL_GTS_ERR_INVALID_BOX,
-        Error::InvalidBinWidth => RMRL_GTS_ERR_INVALID_BIN_WIDTH,
-        Error::TooManyBins => RMRL_GTS_ERR_TOO_MANY_BINS,
-        Error::InvalidDelta => RMRL_GTS_ERR_INVALID_DELTA,
-        Error::InvalidTaskCount => RMRL_GTS_ERR_INVALID_TASK_COUNT,
-        Error::TaskCountOverCapacity => RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY,
-        Error::InvalidEpochCount => RMRL_GTS_ERR_INVALID_EPOCH_COUNT,
-        Error::InvalidIntervalCount => RMRL_GTS_ERR_INVALID_INTERVAL_COUNT,
-        Error::WrongEpoch => RMRL_GTS_ERR_WRONG_EPOCH,
-        Error::OutOfOrder => RMRL_GTS_ERR_OUT_OF_ORDER,
-        Error::LengthMismatch => RMRL_GTS_ERR_LENGTH_MISMATCH,
-        Error::EmptyRecord => RMRL_GTS_ERR_EMPTY_RECORD,
-        Error::LengthOverCapacity => RMRL_GTS_ERR_LENGTH_OVER_CAPACITY,
-        Error::NonFiniteScore => RMRL_GTS_ERR_NON_FINITE_SCORE,
-        Error::TaskOutsideBox => RMRL_GTS_ERR_TASK_OUTSIDE_BOX,
-        Error::BufferTooSmall => RMRL_GTS_ERR_BUFFER_TOO_SMALL,
-        Error::BadSnapshot => RMRL_GTS_ERR_BAD_SNAPSHOT,
-        Error::SnapshotVersion => RMRL_GTS_ERR_SNAPSHOT_VERSION,
-        Error::NoRegions => RMRL_GTS_ERR_NO_REGIONS,
-        Error::InvalidRegion => RMRL_GTS_ERR_INVALID_REGION,
-    }
-}
-
-/// Runs `body` behind the panic guard and turns its outcome into a status code.
-fn guard(body: impl FnOnce() -> Outcome) -> i32 {
+/// Runs `body` behind the panic guard and turns its outcome into a status.
+fn guard(body: impl FnOnce() -> Outcome) -> RmrlGtsStatus {
     match catch_unwind(AssertUnwindSafe(body)) {
-        Ok(Ok(())) => RMRL_GTS_OK,
-        Ok(Err(Status::NullPointer)) => RMRL_GTS_ERR_NULL_POINTER,
-        Ok(Err(Status::Misaligned)) => RMRL_GTS_ERR_MISALIGNED,
-        Ok(Err(Status::Engine(e))) => error_code(e),
-        Err(_) => RMRL_GTS_ERR_INTERNAL,
+        Ok(Ok(())) => RmrlGtsStatus::RMRL_GTS_OK,
+        Ok(Err(status)) => status,
+        Err(_) => RmrlGtsStatus::RMRL_GTS_ERR_INTERNAL,
     }
 }
 
 /// Checks a pointer for NULL and alignment.
-fn checked<T>(p: *const T) -> Result<*const T, Status> {
+fn checked<T>(p: *const T) -> Result<*const T, RmrlGtsStatus> {
     if p.is_null() {
-        Err(Status::NullPointer)
+        Err(RmrlGtsStatus::RMRL_GTS_ERR_NULL_POINTER)
     } else if !(p as usize).is_multiple_of(align_of::<T>()) {
-        Err(Status::Misaligned)
+        Err(RmrlGtsStatus::RMRL_GTS_ERR_MISALIGNED)
     } else {
         Ok(p)
     }
 }
 
-fn checked_mut<T>(p: *mut T) -> Result<*mut T, Status> {
+fn checked_mut<T>(p: *mut T) -> Result<*mut T, RmrlGtsStatus> {
     checked(p as *const T).map(|p| p as *mut T)
 }
 
 /// # Safety
 /// `p` must be NULL or point to a live engine not used elsewhere during the call.
-unsafe fn engine_mut<'a>(p: *mut RmrlGtsEngine) -> Result<&'a mut Engine, Status> {
-    Ok(unsafe { &mut (*checked_mut(p)?).engine })
+unsafe fn engine_mut<'a>(p: *mut RmrlGtsEngine) -> Result<&'a mut Engine, RmrlGtsStatus> {
+    let p = checked_mut(p)?;
+    // SAFETY: non-NULL and aligned (checked); live and unshared by the caller's contract.
+    Ok(unsafe { &mut (*p).engine })
 }
 
 /// # Safety
 /// As `engine_mut`.
-unsafe fn engine_ref<'a>(p: *const RmrlGtsEngine) -> Result<&'a Engine, Status> {
-    Ok(unsafe { &(*checked(p)?).engine })
+unsafe fn engine_ref<'a>(p: *const RmrlGtsEngine) -> Result<&'a Engine, RmrlGtsStatus> {
+    let p = checked(p)?;
+    // SAFETY: non-NULL and aligned (checked); live by the caller's contract.
+    Ok(unsafe { &(*p).engine })
 }
 
 /// Writes `value` through a checked out-pointer.
@@ -201,20 +254,26 @@ unsafe fn engine_ref<'a>(p: *const RmrlGtsEngine) -> Result<&'a Engine, Status> 
 /// # Safety
 /// `out` must be NULL or valid for a write of `T`.
 unsafe fn put<T>(out: *mut T, value: T) -> Outcome {
-    unsafe { checked_mut(out)?.write(value) };
+    let out = checked_mut(out)?;
+    // SAFETY: non-NULL and aligned (checked); writable by the caller's contract.
+    unsafe { out.write(value) };
     Ok(())
 }
 
 /// # Safety
 /// `p` must be NULL or valid for reads of `len` values of `T`.
-unsafe fn input<'a, T>(p: *const T, len: usize) -> Result<&'a [T], Status> {
-    Ok(unsafe { slice::from_raw_parts(checked(p)?, len) })
+unsafe fn input<'a, T>(p: *const T, len: usize) -> Result<&'a [T], RmrlGtsStatus> {
+    let p = checked(p)?;
+    // SAFETY: non-NULL and aligned (checked); readable for `len` values by the caller's contract.
+    Ok(unsafe { slice::from_raw_parts(p, len) })
 }
 
 /// # Safety
 /// `p` must be NULL or valid for writes of `len` values of `T`.
-unsafe fn output<'a, T>(p: *mut T, len: usize) -> Result<&'a mut [T], Status> {
-    Ok(unsafe { slice::from_raw_parts_mut(checked_mut(p)?, len) })
+unsafe fn output<'a, T>(p: *mut T, len: usize) -> Result<&'a mut [T], RmrlGtsStatus> {
+    let p = checked_mut(p)?;
+    // SAFETY: non-NULL and aligned (checked); writable for `len` values by the caller's contract.
+    Ok(unsafe { slice::from_raw_parts_mut(p, len) })
 }
 
 fn config_from_c(c: &RmrlGtsConfig) -> Result<Config, Error> {
@@ -261,14 +320,7 @@ pub extern "C" fn rmrl_gts_version() -> *const c_char {
 /// A static NUL-terminated message for any status code (unknown codes included).
 #[unsafe(no_mangle)]
 pub extern "C" fn rmrl_gts_status_str(status: i32) -> *const c_char {
-    let message: &'static CStr = match status {
-        RMRL_GTS_OK => c"ok",
-        RMRL_GTS_ERR_NULL_POINTER => c"a required pointer is NULL",
-        RMRL_GTS_ERR_MISALIGNED => c"a pointer is not aligned for its type",
-        RMRL_GTS_ERR_INTERNAL => c"internal error caught at the ABI boundary; the engine is unchanged",
-        code => Error::ALL.iter().find(|&&e| error_code(e) == code).map_or(c"unknown status code", |e| e.c_message()),
-    };
-    message.as_ptr().cast()
+    RmrlGtsStatus::from_code(status).map_or(c"unknown status code", RmrlGtsStatus::message).as_ptr()
 }
 
 /// Fills `out` with the paper's velocity setting: one-sided [0, 3], RMRL-GTS,
@@ -277,7 +329,8 @@ pub extern "C" fn rmrl_gts_status_str(status: i32) -> *const c_char {
 /// # Safety
 /// `out` must be NULL or valid for a write of `RmrlGtsConfig`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_config_default(out: *mut RmrlGtsConfig) -> i32 {
+pub unsafe extern "C" fn rmrl_gts_config_default(out: *mut RmrlGtsConfig) -> RmrlGtsStatus {
+    // SAFETY: `out` is NULL or writable (this function's contract); `put` checks NULL and alignment.
     guard(|| unsafe { put(out, config_to_c(&Config::paper_velocity())) })
 }
 
@@ -293,6 +346,16 @@ pub extern "C" fn rmrl_gts_engine_align() -> usize {
     align_of::<RmrlGtsEngine>()
 }
 
+/// Reads a C config through a checked pointer and validates it.
+///
+/// # Safety
+/// `config` must be NULL or valid for a read of `RmrlGtsConfig`.
+unsafe fn read_config(config: *const RmrlGtsConfig) -> Result<Config, RmrlGtsStatus> {
+    let config = checked(config)?;
+    // SAFETY: non-NULL and aligned (checked), readable by the caller's contract.
+    Ok(config_from_c(unsafe { &*config })?)
+}
+
 /// Builds an engine inside caller memory of at least `rmrl_gts_engine_size()`
 /// bytes aligned to `rmrl_gts_engine_align()`. No allocation; the engine
 /// needs no release (do not pass it to `rmrl_gts_free`, which would ignore it).
@@ -306,16 +369,22 @@ pub unsafe extern "C" fn rmrl_gts_init(
     size: usize,
     config: *const RmrlGtsConfig,
     out: *mut *mut RmrlGtsEngine,
-) -> i32 {
-    guard(|| unsafe {
+) -> RmrlGtsStatus {
+    guard(|| {
         let slot = checked_mut(memory.cast::<RmrlGtsEngine>())?;
-        let config = config_from_c(&*checked(config)?)?;
+        // SAFETY: `config` is NULL or readable (this function's contract).
+        let config = unsafe { read_config(config) }?;
         checked_mut(out)?;
         if size < size_of::<RmrlGtsEngine>() {
             return Err(Error::BufferTooSmall.into());
         }
-        slot.write(RmrlGtsEngine { engine: Engine::new(config)?, heap: false });
-        put(out, slot)
+        let engine = RmrlGtsEngine { engine: Engine::new(config)?, heap: false };
+        // SAFETY: `slot` is non-NULL and aligned (checked) and holds `size` ≥ size_of::<RmrlGtsEngine>()
+        // writable bytes by the caller's contract; `out` is NULL or writable, and `put` checks it.
+        unsafe {
+            slot.write(engine);
+            put(out, slot)
+        }
     })
 }
 
@@ -324,12 +393,14 @@ pub unsafe extern "C" fn rmrl_gts_init(
 /// # Safety
 /// `config` NULL or valid; `out` NULL or valid for a write of one pointer.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *mut RmrlGtsEngine) -> i32 {
-    guard(|| unsafe {
-        let config = config_from_c(&*checked(config)?)?;
+pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *mut RmrlGtsEngine) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `config` is NULL or readable (this function's contract).
+        let config = unsafe { read_config(config) }?;
         checked_mut(out)?;
         let engine = Box::new(RmrlGtsEngine { engine: Engine::new(config)?, heap: true });
-        put(out, Box::into_raw(engine))
+        // SAFETY: `out` is non-NULL and aligned (checked) and writable by the caller's contract.
+        unsafe { put(out, Box::into_raw(engine)) }
     })
 }
 
@@ -340,11 +411,15 @@ pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *m
 /// `engine` must be NULL or an engine not yet freed.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_free(engine: *mut RmrlGtsEngine) {
-    let _ = guard(|| unsafe {
-        if let Ok(p) = checked_mut(engine)
-            && (*p).heap
-        {
-            drop(Box::from_raw(p));
+    let _ = guard(|| {
+        if let Ok(p) = checked_mut(engine) {
+            // SAFETY: a live engine (the caller's contract); one made by `rmrl_gts_new` came from
+            // `Box::into_raw` and is released once, here.
+            unsafe {
+                if (*p).heap {
+                    drop(Box::from_raw(p));
+                }
+            }
         }
         Ok(())
     });
@@ -355,8 +430,13 @@ pub unsafe extern "C" fn rmrl_gts_free(engine: *mut RmrlGtsEngine) {
 /// # Safety
 /// Pointers NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_get_config(engine: *const RmrlGtsEngine, out: *mut RmrlGtsConfig) -> i32 {
-    guard(|| unsafe { put(out, config_to_c(engine_ref(engine)?.config())) })
+pub unsafe extern "C" fn rmrl_gts_get_config(engine: *const RmrlGtsEngine, out: *mut RmrlGtsConfig) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
+        // SAFETY: `out` is NULL or writable (this function's contract); `put` checks NULL and alignment.
+        unsafe { put(out, config_to_c(e.config())) }
+    })
 }
 
 /// Coordinates per task (1 or 2) and bins along x and y (ny = 1 in 1D).
@@ -364,16 +444,25 @@ pub unsafe extern "C" fn rmrl_gts_get_config(engine: *const RmrlGtsEngine, out: 
 /// # Safety
 /// Pointers NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_shape(engine: *const RmrlGtsEngine, dim: *mut usize, bins_x: *mut usize, bins_y: *mut usize) -> i32 {
-    guard(|| unsafe {
-        let space = engine_ref(engine)?.space();
+pub unsafe extern "C" fn rmrl_gts_shape(
+    engine: *const RmrlGtsEngine,
+    dim: *mut usize,
+    bins_x: *mut usize,
+    bins_y: *mut usize,
+) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let space = unsafe { engine_ref(engine) }?.space();
         let (nx, ny) = space.shape();
         for p in [dim, bins_x, bins_y] {
             checked_mut(p)?;
         }
-        put(dim, space.dim())?;
-        put(bins_x, nx)?;
-        put(bins_y, ny)
+        // SAFETY: all three are non-NULL and aligned (checked), writable by the caller's contract.
+        unsafe {
+            put(dim, space.dim())?;
+            put(bins_x, nx)?;
+            put(bins_y, ny)
+        }
     })
 }
 
@@ -382,8 +471,13 @@ pub unsafe extern "C" fn rmrl_gts_shape(engine: *const RmrlGtsEngine, dim: *mut 
 /// # Safety
 /// Pointers NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_epoch(engine: *const RmrlGtsEngine, epoch: *mut u32) -> i32 {
-    guard(|| unsafe { put(epoch, engine_ref(engine)?.epoch()) })
+pub unsafe extern "C" fn rmrl_gts_epoch(engine: *const RmrlGtsEngine, epoch: *mut u32) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
+        // SAFETY: `epoch` is NULL or writable (this function's contract); `put` checks NULL and alignment.
+        unsafe { put(epoch, e.epoch()) }
+    })
 }
 
 /// Draws epoch `epoch`'s tasks into `tasks`, which holds `capacity` tasks of
@@ -400,13 +494,15 @@ pub unsafe extern "C" fn rmrl_gts_next_tasks(
     tasks: *mut f64,
     capacity: usize,
     count: *mut usize,
-) -> i32 {
-    guard(|| unsafe {
-        let e = engine_mut(engine)?;
+) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine used by no one else during the call.
+        let e = unsafe { engine_mut(engine) }?;
         let dim = e.space().dim();
         checked_mut(count)?;
         let n = e.config().tasks_per_epoch as usize;
-        let out = output(tasks, capacity.min(n) * dim)?;
+        // SAFETY: `tasks` is NULL or writable for `capacity · dim` ≥ `min(capacity, n) · dim` doubles.
+        let out = unsafe { output(tasks, capacity.min(n) * dim) }?;
         if capacity < n {
             return Err(Error::BufferTooSmall.into());
         }
@@ -414,7 +510,8 @@ pub unsafe extern "C" fn rmrl_gts_next_tasks(
         for (chunk, t) in out.chunks_exact_mut(dim).zip(drawn) {
             chunk.copy_from_slice(&t[..dim]);
         }
-        put(count, drawn.len())
+        // SAFETY: `count` is non-NULL and aligned (checked), writable by the caller's contract.
+        unsafe { put(count, drawn.len()) }
     })
 }
 
@@ -429,17 +526,18 @@ pub unsafe extern "C" fn rmrl_gts_record(
     tasks: *const f64,
     scores: *const f64,
     count: usize,
-) -> i32 {
-    guard(|| unsafe {
-        let e = engine_mut(engine)?;
+) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine used by no one else during the call.
+        let e = unsafe { engine_mut(engine) }?;
         let dim = e.space().dim();
         if count > RMRL_GTS_MAX_TASKS {
             checked(tasks)?;
             checked(scores)?;
             return Err(Error::LengthOverCapacity.into());
         }
-        let coords = input(tasks, count * dim)?;
-        let scores = input(scores, count)?;
+        // SAFETY: `tasks` and `scores` are NULL or readable for `count · dim` and `count` doubles.
+        let (coords, scores) = unsafe { (input(tasks, count * dim)?, input(scores, count)?) };
         let mut points = [[0.0; 2]; RMRL_GTS_MAX_TASKS];
         for (p, c) in points.iter_mut().zip(coords.chunks_exact(dim)) {
             p[..dim].copy_from_slice(c);
@@ -454,36 +552,42 @@ pub unsafe extern "C" fn rmrl_gts_record(
 /// # Safety
 /// Pointers NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_regions(engine: *const RmrlGtsEngine, out: *mut RmrlGtsRegions) -> i32 {
-    guard(|| unsafe {
-        let e = engine_ref(engine)?;
+pub unsafe extern "C" fn rmrl_gts_regions(engine: *const RmrlGtsEngine, out: *mut RmrlGtsRegions) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
         checked_mut(out)?;
         let r = e.regions()?;
-        put(out, RmrlGtsRegions { tau_mean: e.tau_mean()?, m1: r.m1, m2: r.m2, expansions: r.expansions })
+        let regions = RmrlGtsRegions { tau_mean: e.tau_mean()?, m1: r.m1, m2: r.m2, expansions: r.expansions };
+        // SAFETY: `out` is non-NULL and aligned (checked), writable by the caller's contract.
+        unsafe { put(out, regions) }
     })
 }
 
 /// Copies one value per bin into `out` (bin order iy·nx + ix).
 ///
 /// # Safety
-/// `out` NULL or valid for `capacity` doubles; `count` NULL or valid.
+/// `engine` NULL or a live engine; `out` NULL or valid for `capacity` doubles; `count` NULL or valid.
 unsafe fn per_bin(
     engine: *const RmrlGtsEngine,
     out: *mut f64,
     capacity: usize,
     count: *mut usize,
     fill: impl FnOnce(&Engine, &mut [f64]) -> Result<(), Error>,
-) -> i32 {
-    guard(|| unsafe {
-        let e = engine_ref(engine)?;
+) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
         checked_mut(count)?;
         let n = e.space().bin_count();
-        let out = output(out, capacity.min(n))?;
+        // SAFETY: `out` is NULL or writable for `capacity` ≥ `min(capacity, n)` doubles.
+        let out = unsafe { output(out, capacity.min(n)) }?;
         if capacity < n {
             return Err(Error::BufferTooSmall.into());
         }
         fill(e, out)?;
-        put(count, n)
+        // SAFETY: `count` is non-NULL and aligned (checked), writable by the caller's contract.
+        unsafe { put(count, n) }
     })
 }
 
@@ -492,15 +596,20 @@ unsafe fn per_bin(
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_bin_difficulty(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
-    unsafe {
-        per_bin(engine, out, capacity, count, |e, out| {
-            for (b, o) in out.iter_mut().enumerate() {
-                *o = e.space().bin_difficulty(b);
-            }
-            Ok(())
-        })
-    }
+pub unsafe extern "C" fn rmrl_gts_bin_difficulty(
+    engine: *const RmrlGtsEngine,
+    out: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+) -> RmrlGtsStatus {
+    let fill = |e: &Engine, out: &mut [f64]| {
+        for (b, o) in out.iter_mut().enumerate() {
+            *o = e.space().bin_difficulty(b);
+        }
+        Ok(())
+    };
+    // SAFETY: this function's contract is `per_bin`'s.
+    unsafe { per_bin(engine, out, capacity, count, fill) }
 }
 
 /// Each bin's f: the epoch-weighted score, spline-filled where unsampled.
@@ -508,13 +617,13 @@ pub unsafe extern "C" fn rmrl_gts_bin_difficulty(engine: *const RmrlGtsEngine, o
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
-    unsafe {
-        per_bin(engine, out, capacity, count, |e, out| {
-            out.copy_from_slice(e.f());
-            Ok(())
-        })
-    }
+pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> RmrlGtsStatus {
+    let fill = |e: &Engine, out: &mut [f64]| {
+        out.copy_from_slice(e.f());
+        Ok(())
+    };
+    // SAFETY: this function's contract is `per_bin`'s.
+    unsafe { per_bin(engine, out, capacity, count, fill) }
 }
 
 /// Each bin's f̄: min-max normalised f.
@@ -522,13 +631,13 @@ pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64,
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_f_bar(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
-    unsafe {
-        per_bin(engine, out, capacity, count, |e, out| {
-            out.copy_from_slice(e.f_bar());
-            Ok(())
-        })
-    }
+pub unsafe extern "C" fn rmrl_gts_f_bar(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> RmrlGtsStatus {
+    let fill = |e: &Engine, out: &mut [f64]| {
+        out.copy_from_slice(e.f_bar());
+        Ok(())
+    };
+    // SAFETY: this function's contract is `per_bin`'s.
+    unsafe { per_bin(engine, out, capacity, count, fill) }
 }
 
 /// Each bin's p restricted to `region` (an `RMRL_GTS_REGION_*` code):
@@ -540,13 +649,19 @@ pub unsafe extern "C" fn rmrl_gts_f_bar(engine: *const RmrlGtsEngine, out: *mut 
 /// # Safety
 /// See `per_bin`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_p(engine: *const RmrlGtsEngine, region: i32, out: *mut f64, capacity: usize, count: *mut usize) -> i32 {
-    unsafe {
-        per_bin(engine, out, capacity, count, |e, out| {
-            let region: Option<Region> = Region::from_code(region)?;
-            e.probabilities(region, out).map(drop)
-        })
-    }
+pub unsafe extern "C" fn rmrl_gts_p(
+    engine: *const RmrlGtsEngine,
+    region: i32,
+    out: *mut f64,
+    capacity: usize,
+    count: *mut usize,
+) -> RmrlGtsStatus {
+    let fill = |e: &Engine, out: &mut [f64]| {
+        let region: Option<Region> = Region::from_code(region)?;
+        e.probabilities(region, out).map(drop)
+    };
+    // SAFETY: this function's contract is `per_bin`'s.
+    unsafe { per_bin(engine, out, capacity, count, fill) }
 }
 
 /// The length of the engine's snapshot now (at most `RMRL_GTS_MAX_SNAPSHOT_LEN`).
@@ -554,8 +669,13 @@ pub unsafe extern "C" fn rmrl_gts_p(engine: *const RmrlGtsEngine, region: i32, o
 /// # Safety
 /// Pointers NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_snapshot_len(engine: *const RmrlGtsEngine, len: *mut usize) -> i32 {
-    guard(|| unsafe { put(len, engine_ref(engine)?.snapshot_len()) })
+pub unsafe extern "C" fn rmrl_gts_snapshot_len(engine: *const RmrlGtsEngine, len: *mut usize) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
+        // SAFETY: `len` is NULL or writable (this function's contract); `put` checks NULL and alignment.
+        unsafe { put(len, e.snapshot_len()) }
+    })
 }
 
 /// Saves the engine into `buffer` (`capacity` bytes); writes the length to `len`.
@@ -563,12 +683,15 @@ pub unsafe extern "C" fn rmrl_gts_snapshot_len(engine: *const RmrlGtsEngine, len
 /// # Safety
 /// `buffer` NULL or valid for `capacity` bytes; others NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_save(engine: *const RmrlGtsEngine, buffer: *mut u8, capacity: usize, len: *mut usize) -> i32 {
-    guard(|| unsafe {
-        let e = engine_ref(engine)?;
+pub unsafe extern "C" fn rmrl_gts_save(engine: *const RmrlGtsEngine, buffer: *mut u8, capacity: usize, len: *mut usize) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
         checked_mut(len)?;
-        let written = e.save(output(buffer, capacity)?)?;
-        put(len, written)
+        // SAFETY: `buffer` is NULL or writable for `capacity` bytes.
+        let written = e.save(unsafe { output(buffer, capacity) }?)?;
+        // SAFETY: `len` is non-NULL and aligned (checked), writable by the caller's contract.
+        unsafe { put(len, written) }
     })
 }
 
@@ -578,10 +701,12 @@ pub unsafe extern "C" fn rmrl_gts_save(engine: *const RmrlGtsEngine, buffer: *mu
 /// # Safety
 /// `buffer` NULL or valid for `len` bytes; `engine` NULL or valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn rmrl_gts_restore(engine: *mut RmrlGtsEngine, buffer: *const u8, len: usize) -> i32 {
-    guard(|| unsafe {
-        let e = engine_mut(engine)?;
-        *e = Engine::restore(input(buffer, len)?)?;
+pub unsafe extern "C" fn rmrl_gts_restore(engine: *mut RmrlGtsEngine, buffer: *const u8, len: usize) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine used by no one else during the call;
+        // `buffer` NULL or readable for `len` bytes (this function's contract).
+        let (e, bytes) = unsafe { (engine_mut(engine)?, input(buffer, len)?) };
+        *e = Engine::restore(bytes)?;
         Ok(())
     })
 }
@@ -610,21 +735,27 @@ mod tests {
         assert_eq!(RMRL_GTS_MAX_SNAPSHOT_LEN, rmrl_gts_core::MAX_SNAPSHOT_LEN);
     }
 
+    /// The message `rmrl_gts_status_str` gives for `code`.
+    fn message(code: i32) -> &'static str {
+        // SAFETY: `rmrl_gts_status_str` returns a static NUL-terminated string for every code.
+        unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(code)) }.to_str().unwrap()
+    }
+
     #[test]
     fn every_status_has_its_own_code_and_message() {
-        let mut codes: Vec<i32> = Error::ALL.iter().map(|&e| error_code(e)).collect();
-        codes.extend([RMRL_GTS_OK, RMRL_GTS_ERR_NULL_POINTER, RMRL_GTS_ERR_MISALIGNED, RMRL_GTS_ERR_INTERNAL]);
+        let statuses: Vec<RmrlGtsStatus> = ABI_STATUSES.into_iter().chain(Error::ALL.iter().map(|&e| e.into())).collect();
         let mut seen = std::collections::HashSet::new();
-        for code in codes {
-            let m = unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(code)) }.to_str().unwrap();
+        for &status in &statuses {
+            let code = status as i32;
+            assert_eq!(RmrlGtsStatus::from_code(code), Some(status));
+            let m = message(code);
             assert!(!m.is_empty() && m != "unknown status code", "code {code}");
             assert!(seen.insert(m), "code {code} repeats a message");
         }
-        for &e in &Error::ALL {
-            let m = unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(error_code(e))) };
-            assert_eq!(m.to_str().unwrap(), e.message());
+        assert_eq!(statuses.iter().map(|&s| s as i32).collect::<std::collections::HashSet<_>>().len(), statuses.len());
+        for &e in Error::ALL {
+            assert_eq!(message(RmrlGtsStatus::from(e) as i32), e.message());
         }
-        let unknown = unsafe { core::ffi::CStr::from_ptr(rmrl_gts_status_str(-7)) };
-        assert_eq!(unknown.to_str().unwrap(), "unknown status code");
+        assert_eq!(message(-7), "unknown status code");
     }
 }

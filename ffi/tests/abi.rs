@@ -5,6 +5,7 @@
 //! engine usable.
 
 use proptest::prelude::*;
+use rmrl_gts::RmrlGtsStatus::{self, *};
 use rmrl_gts::*;
 use std::ptr::{null, null_mut};
 
@@ -59,7 +60,7 @@ fn any_call() -> impl Strategy<Value = Call> {
 }
 
 /// Performs one call; returns its status.
-fn perform(e: *mut RmrlGtsEngine, dim: usize, call: &Call, last_tasks: &mut Vec<f64>) -> i32 {
+fn perform(e: *mut RmrlGtsEngine, dim: usize, call: &Call, last_tasks: &mut Vec<f64>) -> RmrlGtsStatus {
     let mut epoch = 0u32;
     unsafe { rmrl_gts_epoch(e, &mut epoch) };
     let shifted = |o: i8| epoch.wrapping_add_signed(i32::from(o));
@@ -137,7 +138,7 @@ proptest! {
             prop_assert_ne!(status, RMRL_GTS_ERR_INTERNAL, "{:?}", call);
             let changes_allowed = status == RMRL_GTS_OK && matches!(call, Call::Next { .. } | Call::Record { .. });
             if !changes_allowed {
-                prop_assert_eq!(snapshot(e), before, "{:?} returned {} and changed the state", call, status);
+                prop_assert_eq!(snapshot(e), before, "{:?} returned {:?} and changed the state", call, status);
             }
         }
         unsafe { rmrl_gts_free(e) };

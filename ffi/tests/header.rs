@@ -17,3 +17,23 @@ fn checked_in_header_matches_cbindgen_output() {
     let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(checked_in == generated, "include/rmrl_gts.h is stale: run RMRL_GTS_BLESS_HEADER=1 cargo test -p rmrl-gts-ffi --test header");
 }
+
+#[test]
+fn each_status_in_the_header_carries_its_message() {
+    // The enum's values as cbindgen writes them: "  // message" then "  RMRL_GTS_X = code,".
+    let header = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../include/rmrl_gts.h")).unwrap();
+    let body = header.split("enum RmrlGtsStatus").nth(1).and_then(|s| s.split("};").next()).expect("the status enum");
+    let lines: Vec<&str> = body.lines().map(str::trim).collect();
+    let mut checked = 0;
+    for pair in lines.windows(2) {
+        let (Some(comment), Some((name, code))) = (pair[0].strip_prefix("// "), pair[1].trim_end_matches(',').split_once(" = ")) else {
+            continue;
+        };
+        let code: i32 = code.parse().unwrap_or_else(|_| panic!("{name}: code {code}"));
+        // SAFETY: rmrl_gts_status_str returns a static NUL-terminated string for every code.
+        let message = unsafe { std::ffi::CStr::from_ptr(rmrl_gts::rmrl_gts_status_str(code)) }.to_str().unwrap();
+        assert_eq!(comment, message, "{name}");
+        checked += 1;
+    }
+    assert_eq!(checked, 27, "4 ABI statuses and the core's 23 errors");
+}
