@@ -5,7 +5,7 @@ use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation
 use crate::plots;
 use crate::report;
 use crate::run::{RunConfig, StrategyName, WeightName};
-use crate::trainer::{EpochRecord, State, TaskRecord, run_epoch};
+use crate::trainer::{Checkpoint, EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rmrl_gts_core::Space;
@@ -211,7 +211,9 @@ impl RunFiles {
     }
 }
 
-fn load_state(files: &RunFiles) -> CliResult<State> {
+/// A run's checkpoint; `eval` and the reports need only its config and θ, so
+/// they read a checkpoint of any engine version.
+fn load_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
     let text = fs::read_to_string(&files.checkpoint).map_err(io(&files.checkpoint))?;
     serde_json::from_str(&text).map_err(io(&files.checkpoint))
 }
@@ -219,8 +221,8 @@ fn load_state(files: &RunFiles) -> CliResult<State> {
 /// Trains; returns the final state.
 pub fn train(args: &TrainArgs) -> CliResult<State> {
     let files = RunFiles::new(&args.out);
-    let (mut state, mut engine) = if args.resume {
-        let state = load_state(&files)?;
+    let mut state = if args.resume {
+        let state = load_checkpoint(&files)?;
         let requested = resolve_config(&TrainArgs { config: Some(files.config.clone()), ..Default::default() })?;
         if requested != state.config {
             return Err("config.toml differs from the checkpoint's config".into());
@@ -231,8 +233,7 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
         let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?.into_iter().filter(|r: &EpochRecord| keep(r.epoch)).collect();
         write_csv(&files.training, &tasks)?;
         write_csv(&files.epochs, &epochs)?;
-        let engine = state.engine()?;
-        (state, engine)
+        State::resume(state)?
     } else {
         if files.checkpoint.exists() {
             return Err(format!("{} holds a run: pass --resume or choose another --out", args.out.display()));
@@ -253,13 +254,13 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
             .map_err(|e| e.to_string())?,
     );
     while state.epoch < stop {
-        let (tasks, summary) = run_epoch(&mut state, &mut engine)?;
+        let (tasks, summary) = run_epoch(&mut state)?;
         append_csv(&files.training, &tasks)?;
         append_csv(&files.epochs, std::slice::from_ref(&summary))?;
         bar.set_message(format!("return before {:8.2}  after {:8.2}", summary.mean_pre, summary.mean_post));
         bar.inc(1);
         if state.epoch % state.config.checkpoint_every.max(1) == 0 || state.epoch == stop {
-            write_json(&files.checkpoint, &state)?;
+            write_json(&files.checkpoint, &state.checkpoint()?)?;
         }
     }
     bar.finish();
@@ -278,13 +279,13 @@ fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
 /// Redraws a run's training figures.
 pub fn plot(args: &PlotArgs) -> CliResult<()> {
     let files = RunFiles::new(&args.run);
-    training_figures(&files, &load_state(&files)?.config)
+    training_figures(&files, &load_checkpoint(&files)?.config)
 }
 
 /// Evaluates a run's final policy; returns the records.
 pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
     let files = RunFiles::new(&args.run);
-    let state = load_state(&files)?;
+    let state = load_checkpoint(&files)?;
     let config = &state.config;
     let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(args.stride.max(1)).collect();
     let seed = args.seed.unwrap_or(config.seed);
@@ -312,7 +313,7 @@ pub fn compare(args: &CompareArgs) -> CliResult<()> {
     let mut series = Vec::new();
     for dir in &args.runs {
         let files = RunFiles::new(dir);
-        let state = load_state(&files)?;
+        let state = load_checkpoint(&files)?;
         let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?;
         series.push((format!("{}, seed {}", state.config.strategy.label(), state.config.seed), epochs));
     }
@@ -325,7 +326,7 @@ pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
     let mut configs = Vec::new();
     for dir in &args.runs {
         let files = RunFiles::new(dir);
-        configs.push(load_state(&files)?.config);
+        configs.push(load_checkpoint(&files)?.config);
         evals.push(read_csv::<EvalRecord>(&files.eval)?);
     }
     let config = &configs[0];
@@ -360,7 +361,7 @@ pub fn paired(args: &PairedArgs) -> CliResult<report::Report> {
         dirs.iter()
             .map(|dir| {
                 let files = RunFiles::new(dir);
-                Ok((load_state(&files)?.config, read_csv::<EvalRecord>(&files.eval)?))
+                Ok((load_checkpoint(&files)?.config, read_csv::<EvalRecord>(&files.eval)?))
             })
             .collect()
     };

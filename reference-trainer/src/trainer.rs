@@ -43,15 +43,25 @@ pub struct EpochRecord {
     pub line_search_s: f64,
 }
 
-/// The state that a checkpoint holds: enough to continue bit for bit.
+/// `checkpoint.json`: a run between two epochs, on disk; enough to continue
+/// bit for bit. The engine is its own snapshot (`Engine::save`), hex-encoded.
 #[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Checkpoint {
+    pub config: RunConfig,
+    /// The next epoch to run.
+    pub epoch: u32,
+    pub theta: Vec<Real>,
+    pub engine: String,
+}
+
+/// A run's live state: what a checkpoint holds, with the engine itself.
+#[derive(Clone, Debug)]
 pub struct State {
     pub config: RunConfig,
     /// The next epoch to run.
     pub epoch: u32,
     pub theta: Vec<Real>,
-    /// The engine's own snapshot (`Engine::save`), hex-encoded.
-    pub engine: String,
+    pub engine: Engine,
 }
 
 pub fn policy_for(config: &RunConfig) -> Policy {
@@ -59,20 +69,22 @@ pub fn policy_for(config: &RunConfig) -> Policy {
 }
 
 impl State {
-    pub fn new(config: RunConfig) -> Result<(State, Engine), String> {
+    pub fn new(config: RunConfig) -> Result<State, String> {
         config.env.check_available()?;
         let engine = Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?;
         let theta = policy_for(&config).init(&mut stream(config.seed, 0, 0, Phase::Init));
-        let snapshot = snapshot_hex(&engine);
-        Ok((State { config, epoch: 0, theta, engine: snapshot }, engine))
+        Ok(State { config, epoch: 0, theta, engine })
     }
 
-    pub fn engine(&self) -> Result<Engine, String> {
-        let bytes = (0..self.engine.len() / 2)
-            .map(|i| u8::from_str_radix(&self.engine[2 * i..2 * i + 2], 16))
-            .collect::<Result<Vec<u8>, _>>()
-            .map_err(|e| format!("checkpoint engine bytes: {e}"))?;
-        Engine::restore(&bytes).map_err(|e| match e {
+    /// Continues from a checkpoint: its engine is restored from the snapshot.
+    pub fn resume(checkpoint: Checkpoint) -> Result<State, String> {
+        let text = &checkpoint.engine;
+        let bytes = (0..text.len() / 2)
+            .map(|i| text.get(2 * i..2 * i + 2).and_then(|pair| u8::from_str_radix(pair, 16).ok()))
+            .collect::<Option<Vec<u8>>>()
+            .filter(|_| text.len().is_multiple_of(2))
+            .ok_or("checkpoint engine: the snapshot is not hex")?;
+        let engine = Engine::restore(&bytes).map_err(|e| match e {
             rmrl_gts_core::Error::SnapshotVersion => {
                 let found = bytes.get(8..12).map_or(0, |v| u32::from_le_bytes([v[0], v[1], v[2], v[3]]));
                 format!(
@@ -81,15 +93,18 @@ impl State {
                 )
             }
             e => format!("checkpoint engine: {e}"),
-        })
+        })?;
+        let Checkpoint { config, epoch, theta, .. } = checkpoint;
+        Ok(State { config, epoch, theta, engine })
     }
-}
 
-pub fn snapshot_hex(engine: &Engine) -> String {
-    let mut bytes = vec![0u8; engine.snapshot_len()];
-    // The buffer is exactly snapshot_len() long.
-    let n = engine.save(&mut bytes).unwrap_or(0);
-    bytes[..n].iter().map(|b| format!("{b:02x}")).collect()
+    /// The checkpoint of this state; a snapshot the engine cannot write is an error.
+    pub fn checkpoint(&self) -> Result<Checkpoint, String> {
+        let mut bytes = vec![0u8; self.engine.snapshot_len()];
+        let n = self.engine.save(&mut bytes).map_err(|e| format!("engine snapshot: {e}"))?;
+        let engine = bytes[..n].iter().map(|b| format!("{b:02x}")).collect();
+        Ok(Checkpoint { config: self.config.clone(), epoch: self.epoch, theta: self.theta.clone(), engine })
+    }
 }
 
 /// Per-task work times: sampling, its physics part, and the inner step.
@@ -126,11 +141,11 @@ fn task_step(
 }
 
 /// Runs one epoch: engine tasks → adaptation → engine record → TRPO step.
-pub fn run_epoch(state: &mut State, engine: &mut Engine) -> Result<(Vec<TaskRecord>, EpochRecord), String> {
+pub fn run_epoch(state: &mut State) -> Result<(Vec<TaskRecord>, EpochRecord), String> {
     let config = state.config.clone();
     let policy = policy_for(&config);
     let epoch = state.epoch;
-    let tasks: Vec<Point> = engine.next_tasks(epoch).map_err(|e| format!("next_tasks({epoch}): {e}"))?.to_vec();
+    let tasks: Vec<Point> = state.engine.next_tasks(epoch).map_err(|e| format!("next_tasks({epoch}): {e}"))?.to_vec();
     let clock = Instant::now();
     let results: Vec<_> =
         tasks.par_iter().enumerate().map(|(i, &task)| task_step(&config, &policy, &state.theta, epoch, i, task)).collect();
@@ -145,10 +160,9 @@ pub fn run_epoch(state: &mut State, engine: &mut Engine) -> Result<(Vec<TaskReco
         inner += t.inner;
     }
     let scores: Vec<f64> = records.iter().map(|r| r.post).collect();
-    engine.record(epoch, &tasks, &scores).map_err(|e| format!("record({epoch}): {e}"))?;
+    state.engine.record(epoch, &tasks, &scores).map_err(|e| format!("record({epoch}): {e}"))?;
     let report: StepReport = trpo_step(&policy, &mut state.theta, &mut steps, &config.hyper);
     state.epoch += 1;
-    state.engine = snapshot_hex(engine);
     let mean = |f: fn(&TaskRecord) -> f64| records.iter().map(f).sum::<f64>() / records.len() as f64;
     // The parallel phase's wall time, split by the workers' summed time in each part.
     let sampling_share = sampling.as_secs_f64() / (sampling + inner).as_secs_f64().max(1e-12);

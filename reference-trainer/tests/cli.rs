@@ -87,5 +87,10 @@ fn resuming_a_checkpoint_of_an_older_engine_says_so_in_one_line() {
     let error = train(&TrainArgs { resume: true, ..tiny(dir.clone()) }).unwrap_err();
     assert!(error.contains("snapshot format version 1, this build reads version 2"), "{error}");
     assert!(!error.contains('\n'), "{error}");
+    // A snapshot that is not hex (here a non-ASCII character) is an error, not a panic.
+    checkpoint["engine"] = serde_json::Value::String(format!("é{}", &hex[2..]));
+    std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
+    let error = train(&TrainArgs { resume: true, ..tiny(dir.clone()) }).unwrap_err();
+    assert!(error.contains("the snapshot is not hex"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

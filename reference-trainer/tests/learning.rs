@@ -7,12 +7,12 @@
 //! and 164 for uniform, 14.5 and 169 for rmrl_gts).
 
 use rmrl_gts_trainer::run::{RunConfig, StrategyName};
-use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
+use rmrl_gts_trainer::trainer::{Checkpoint, EpochRecord, State, run_epoch};
 
 fn run(strategy: StrategyName, seed: u64, epochs: u32) -> Vec<EpochRecord> {
     let config = RunConfig { strategy, tasks: 8, episodes: 10, epochs, seed, ..RunConfig::default() };
-    let (mut state, mut engine) = State::new(config).unwrap();
-    (0..epochs).map(|_| run_epoch(&mut state, &mut engine).unwrap().1).collect()
+    let mut state = State::new(config).unwrap();
+    (0..epochs).map(|_| run_epoch(&mut state).unwrap().1).collect()
 }
 
 fn assert_learns(strategy: StrategyName) {
@@ -41,16 +41,16 @@ fn maml_with_rmrl_gts_sampling_learns_2d_navigation() {
 #[test]
 fn same_seed_same_results_and_resume_continues_bit_for_bit() {
     let config = RunConfig { tasks: 4, episodes: 4, horizon: 30, epochs: 6, seed: 7, ..RunConfig::default() };
-    let (mut a, mut engine_a) = State::new(config.clone()).unwrap();
+    let mut a = State::new(config.clone()).unwrap();
     for _ in 0..3 {
-        run_epoch(&mut a, &mut engine_a).unwrap();
+        run_epoch(&mut a).unwrap();
     }
     // A checkpoint round trip (JSON, engine snapshot included) mid-run.
-    let saved: State = serde_json::from_str(&serde_json::to_string(&a).unwrap()).unwrap();
-    let (mut b, mut engine_b) = (saved.clone(), saved.engine().unwrap());
+    let saved: Checkpoint = serde_json::from_str(&serde_json::to_string(&a.checkpoint().unwrap()).unwrap()).unwrap();
+    let mut b = State::resume(saved).unwrap();
     for _ in 0..3 {
-        let ra = run_epoch(&mut a, &mut engine_a).unwrap();
-        let rb = run_epoch(&mut b, &mut engine_b).unwrap();
+        let ra = run_epoch(&mut a).unwrap();
+        let rb = run_epoch(&mut b).unwrap();
         assert_eq!(serde_json::to_string(&ra.0).unwrap(), serde_json::to_string(&rb.0).unwrap());
     }
     assert_eq!(a.theta, b.theta);
@@ -63,9 +63,9 @@ fn results_do_not_depend_on_the_thread_count() {
     let theta_with = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
-            let (mut s, mut e) = State::new(config.clone()).unwrap();
+            let mut s = State::new(config.clone()).unwrap();
             for _ in 0..2 {
-                run_epoch(&mut s, &mut e).unwrap();
+                run_epoch(&mut s).unwrap();
             }
             s.theta
         })

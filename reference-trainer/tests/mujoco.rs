@@ -181,7 +181,7 @@ mod learning {
 
     fn gain(strategy: StrategyName) -> (f64, f64) {
         let config = RunConfig { strategy, tasks: 6, episodes: 5, epochs: 10, seed: 0, ..RunConfig::for_env(EnvKind::HalfcheetahVel) };
-        let (mut state, mut engine) = State::new(config.clone()).unwrap();
+        let mut state = State::new(config.clone()).unwrap();
         let tasks: Vec<[f64; 2]> = (0..6).map(|i| [0.25 + 0.5 * i as f64, 0.0]).collect();
         let score = |theta: &[rmrl_gts_trainer::linalg::Real]| {
             let r = evaluate(&config, theta, &tasks, 5, 99).unwrap();
@@ -189,7 +189,7 @@ mod learning {
         };
         let before = score(&state.theta);
         for _ in 0..config.epochs {
-            assert!(run_epoch(&mut state, &mut engine).unwrap().1.accepted);
+            assert!(run_epoch(&mut state).unwrap().1.accepted);
         }
         (before, score(&state.theta))
     }

@@ -138,10 +138,10 @@ fn main() {
         physics_throughput(kind);
     }
     let config = RunConfig::for_env(kind);
-    let (mut state, mut engine) = State::new(config.clone()).unwrap_or_else(|e| panic!("{e}"));
+    let mut state = State::new(config.clone()).unwrap_or_else(|e| panic!("{e}"));
     let mut records: Vec<EpochRecord> = Vec::new();
     for _ in 0..=epochs {
-        records.push(run_epoch(&mut state, &mut engine).expect("epoch").1);
+        records.push(run_epoch(&mut state).expect("epoch").1);
     }
     let measured = &records[1..];
     let part = |f: fn(&EpochRecord) -> f64| median(measured.iter().map(f).collect());
