@@ -1,5 +1,22 @@
 //! The reference trainer of RMRL-GTS: exact second-order MAML + TRPO, drawing
 //! every epoch's tasks from the curriculum engine through its public API.
+//!
+//! A map, for a reader who knows pytorch-maml-rl:
+//!
+//! - **Algorithm**: [`trainer`] is the train loop (engine tasks → adaptation →
+//!   engine record → meta-step; `train.py`); [`maml`] the inner step, the
+//!   meta-gradient and the TRPO step with its conjugate gradient
+//!   (`maml_trpo.py`); [`policy`] the Gaussian MLP with its gradient and
+//!   curvature products (`normal_mlp.py`, with the derivatives written out);
+//!   [`rollout`] the episodes of a task (`multi_task_sampler.py`); [`advantage`]
+//!   the linear baseline and GAE (`baseline.py`, `reinforcement_learning.py`);
+//!   [`env`] 2D navigation and the MuJoCo velocity tasks; [`seeds`] the random
+//!   streams.
+//! - **Numerics**: [`linalg`] (matrices, GEMM dispatch, CPU-specific batch
+//!   passes) and its AVX-512 kernel for 64-wide products.
+//! - **App**: [`cli`] (the `rmrl-gts` commands), [`run`] (a run's
+//!   configuration), [`eval`] (SPEC §8's evaluation and metrics), [`stats`]
+//!   and [`report`] (the paired comparison over seeds), [`plots`].
 
 pub mod advantage;
 pub mod cli;

@@ -9,7 +9,7 @@
 
 use crate::advantage::batch_advantages;
 use crate::linalg::{Float, axpy, dot};
-use crate::policy::{Backward, FirstLayerCache, Forward, Objective, Policy, Scratch};
+use crate::policy::{Forward, KlBatch, Linearisation, Objective, Policy, Scratch};
 use crate::rollout::Batch;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -46,9 +46,8 @@ pub struct Inner<F> {
     pub train: Batch<F>,
     /// c_t = −w_t·A_t, so that Σ c_t log π = L_in.
     coeffs: Vec<F>,
-    forward: Forward<F>,
-    backward: Backward<F>,
-    cache: Option<FirstLayerCache<F>>,
+    /// The passes at θ that the Hessian-vector products reuse.
+    linearisation: Linearisation<F>,
     /// θ' = θ − α∇L_in(θ).
     pub adapted: Vec<F>,
 }
@@ -60,7 +59,7 @@ impl<F: Float> Inner<F> {
         let forward = policy.forward(theta, obj.obs);
         let (grad, backward) = policy.gradient_with_passes(theta, obj, &forward);
         let adapted = step(theta, &grad, hyper.fast_lr);
-        Inner { train, coeffs, forward, backward, cache: None, adapted }
+        Inner { train, coeffs, linearisation: Linearisation { forward, backward, cache: None }, adapted }
     }
 
     fn objective(&self) -> Objective<'_, F> {
@@ -69,7 +68,7 @@ impl<F: Float> Inner<F> {
 
     /// out ← J v = v − α H v.
     fn jacobian_product(&self, policy: &Policy, theta: &[F], v: &[F], alpha: f64, s: &mut Scratch<F>, out: &mut [F]) {
-        policy.hvp(theta, self.objective(), &self.forward, &self.backward, self.cache.as_ref(), v, s, out);
+        policy.hvp(theta, self.objective(), &self.linearisation, v, s, out);
         let alpha = F::of(alpha);
         for (o, &x) in out.iter_mut().zip(v) {
             *o = x - alpha * *o;
@@ -107,7 +106,8 @@ pub struct TaskStep<F> {
 impl<F: Float> TaskStep<F> {
     pub fn new(policy: &Policy, mut inner: Inner<F>, valid: Batch<F>, hyper: &Hyper) -> Self {
         if policy.cache_pays(hyper.hvps_per_update()) {
-            inner.cache = Some(policy.first_layer_cache(&inner.train.obs, &inner.forward, &inner.backward));
+            let lin = &inner.linearisation;
+            inner.linearisation.cache = Some(policy.first_layer_cache(&inner.train.obs, &lin.forward, &lin.backward));
         }
         let valid_coeffs = loss_coefficients(&valid, hyper);
         let valid_forward = policy.forward(&inner.adapted, &valid.obs);
@@ -132,8 +132,8 @@ impl<F: Float> TaskStep<F> {
     fn fisher_share(&mut self, policy: &Policy, theta: &[F], hyper: &Hyper, v: &[F]) -> Vec<F> {
         let (mut u, mut g) = (vec![F::ZERO; v.len()], vec![F::ZERO; v.len()]);
         self.inner.jacobian_product(policy, theta, v, hyper.fast_lr, &mut self.scratch, &mut u);
-        let (adapted, obs) = (&self.inner.adapted, &self.valid.obs);
-        policy.kl_hessian_product(adapted, obs, &self.valid_forward, &self.valid_weights, &u, &mut self.scratch, &mut g);
+        let batch = KlBatch { obs: &self.valid.obs, fwd: &self.valid_forward, weights: &self.valid_weights };
+        policy.kl_hessian_product(&self.inner.adapted, batch, &u, &mut self.scratch, &mut g);
         self.inner.jacobian_product(policy, theta, &g, hyper.fast_lr, &mut self.scratch, &mut u);
         u
     }
@@ -321,7 +321,7 @@ mod tests {
     #[test]
     fn meta_gradient_matches_central_differences_of_the_surrogate() {
         let (policy, theta, mut steps, hyper) = setup();
-        assert!(steps.iter().all(|s| s.inner.cache.is_some()), "the cached HVP path is the one under test");
+        assert!(steps.iter().all(|s| s.inner.linearisation.cache.is_some()), "the cached HVP path is the one under test");
         let g = meta_gradient(&policy, &theta, &mut steps, &hyper);
         let eps = 1e-6;
         let mut worst: f64 = 0.0;

@@ -74,7 +74,7 @@ fn physics_throughput(kind: EnvKind) {
 fn products() {
     use rmrl_gts_core::Pcg32;
     use rmrl_gts_trainer::linalg::{Mat, Real, gemm};
-    use rmrl_gts_trainer::policy::{Objective, Policy, Scratch};
+    use rmrl_gts_trainer::policy::{KlBatch, Linearisation, Objective, Policy, Scratch};
     use std::hint::black_box;
     use std::time::Instant;
     fn time(name: &str, reps: usize, mut f: impl FnMut()) {
@@ -97,9 +97,12 @@ fn products() {
         let actions = Mat::from_vec(rows, act_dim, uniform(rows * act_dim));
         let (coeffs, v) = (uniform(rows), uniform(policy.param_count()));
         let obj = Objective { obs: &obs, actions: &actions, coeffs: &coeffs };
-        let fwd = policy.forward(&theta, &obs);
-        let (_, bwd) = policy.gradient_with_passes(&theta, obj, &fwd);
-        let cache = policy.first_layer_cache(&obs, &fwd, &bwd);
+        let forward = policy.forward(&theta, &obs);
+        let (_, backward) = policy.gradient_with_passes(&theta, obj, &forward);
+        let cache = Some(policy.first_layer_cache(&obs, &forward, &backward));
+        let plain = Linearisation { forward, backward, cache: None };
+        let cached = Linearisation { cache, ..plain.clone() };
+        let fwd = &plain.forward;
         let (mut s, mut out) = (Scratch::default(), vec![0.0; policy.param_count()]);
         println!("{label}: {obs_dim}-64-64-{act_dim} net, {rows} rows, one core:");
         let reps = 300;
@@ -112,10 +115,11 @@ fn products() {
         let w_out = Mat::from_vec(64, act_dim, uniform(64 * act_dim));
         time("gemm rows x act x 64", reps, || gemm(1.0, narrow.view(), w_out.view().t(), 0.0, black_box(&mut z)));
         time("forward", reps, || drop(black_box(policy.forward(&theta, &obs))));
-        time("gradient", reps, || drop(black_box(policy.gradient(&theta, obj, &fwd))));
-        time("hvp", reps, || policy.hvp(&theta, obj, &fwd, &bwd, None, &v, &mut s, black_box(&mut out)));
-        time("hvp, first-layer cache", reps, || policy.hvp(&theta, obj, &fwd, &bwd, Some(&cache), &v, &mut s, black_box(&mut out)));
-        time("kl_hessian_product", reps, || policy.kl_hessian_product(&theta, &obs, &fwd, &coeffs, &v, &mut s, black_box(&mut out)));
+        time("gradient", reps, || drop(black_box(policy.gradient(&theta, obj, fwd))));
+        time("hvp", reps, || policy.hvp(&theta, obj, &plain, &v, &mut s, black_box(&mut out)));
+        time("hvp, first-layer cache", reps, || policy.hvp(&theta, obj, &cached, &v, &mut s, black_box(&mut out)));
+        let batch = KlBatch { obs: &obs, fwd, weights: &coeffs };
+        time("kl_hessian_product", reps, || policy.kl_hessian_product(&theta, batch, &v, &mut s, black_box(&mut out)));
     }
 }
 
