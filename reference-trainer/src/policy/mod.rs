@@ -5,7 +5,7 @@
 //! vector clamped below at log(1e-6). Every loss the trainer needs is a
 //! weighted log-likelihood ℓ(θ) = Σ_t c_t·log π_θ(a_t|s_t) (the inner loss,
 //! and the outer surrogate's gradient at fixed ratios). This module is the
-//! network and its Gaussian; [`backprop`] gives ∇ℓ; [`curvature`] gives the
+//! network and its Gaussian; `backprop.rs` gives ∇ℓ; `curvature.rs` gives the
 //! exact Hessian-vector product by Pearlmutter's R-operator (a forward and a
 //! backward pass of directional derivatives) and the Gauss–Newton (= Fisher,
 //! for a Gaussian) product of the mean KL. Both sweeps backwards share one loop.
