@@ -10,7 +10,7 @@
 //!   curvature products (`normal_mlp.py`, with the derivatives written out);
 //!   [`rollout`] the episodes of a task (`multi_task_sampler.py`); [`advantage`]
 //!   the linear baseline and GAE (`baseline.py`, `reinforcement_learning.py`);
-//!   [`env`] 2D navigation and the MuJoCo velocity tasks; [`seeds`] the random
+//!   [`env`](mod@env) 2D navigation and the MuJoCo velocity tasks; [`seeds`] the random
 //!   streams.
 //! - **Numerics**: [`linalg`] (matrices, GEMM dispatch, CPU-specific batch
 //!   passes) and its AVX-512 kernel for 64-wide products.
