@@ -4,7 +4,7 @@ use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation_summary, velocity_summary};
 use crate::plots;
 use crate::report;
-use crate::run::{RunConfig, StrategyName, WeightName};
+use crate::run_config::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{Checkpoint, EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};

@@ -4,7 +4,7 @@
 use crate::linalg::Real;
 use crate::maml::Inner;
 use crate::rollout::sample;
-use crate::run::RunConfig;
+use crate::run_config::RunConfig;
 use crate::seeds::{Phase, stream};
 use crate::trainer::policy_for;
 use rayon::prelude::*;
@@ -64,20 +64,6 @@ pub fn navigation_summary(records: &[EvalRecord], half_width: f64) -> Navigation
         mean_pre: mean(&all, |r| r.pre),
         mean_post_in_box: mean(&inside, |r| r.post),
         mean_pre_in_box: mean(&inside, |r| r.pre),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn navigation_summary_worked_by_hand() {
-        let r = |x: f64, y: f64, pre: f64, post: f64| EvalRecord { task_x: x, task_y: y, pre, post };
-        let records = [r(0.0, 0.0, -10.0, -4.0), r(0.5, -0.5, -20.0, -8.0), r(2.0, 0.0, -60.0, -30.0)];
-        let s = navigation_summary(&records, 0.5);
-        assert_eq!((s.tasks, s.mean_post, s.mean_pre), (3, -14.0, -30.0));
-        assert_eq!((s.mean_post_in_box, s.mean_pre_in_box), (-6.0, -15.0));
     }
 }
 
@@ -141,26 +127,6 @@ pub fn velocity_summary(records: &[EvalRecord]) -> VelocitySummary {
     }
 }
 
-#[cfg(test)]
-mod velocity_tests {
-    use super::*;
-
-    #[test]
-    fn velocity_metrics_worked_by_hand() {
-        // Scores 10 − 4·|v − 1| on v = 0, 0.5, …, 5: peak 10 at v = 1; 0 at v = 3.5 (not negative), −2 at v = 4.
-        let curve: Vec<(f64, f64)> = (0..=10).map(|i| 0.5 * i as f64).map(|v| (v, 10.0 - 4.0 * (v - 1.0f64).abs())).collect();
-        let m = velocity_metrics(&curve);
-        assert_eq!((m.highest_score, m.v_at_highest), (10.0, 1.0));
-        // v ∈ [0, 3]: 6, 8, 10, 8, 6, 4, 2 → mean 44/7; v ∈ [0, 5] adds 0, −2, −4, −6 → mean 32/11.
-        assert!((m.mean_0_3 - 44.0 / 7.0).abs() < 1e-12);
-        assert!((m.mean_0_5 - 32.0 / 11.0).abs() < 1e-12);
-        let var = [6.0, 8.0, 10.0, 8.0, 6.0, 4.0, 2.0].iter().map(|s: &f64| (s - 44.0 / 7.0).powi(2)).sum::<f64>() / 7.0;
-        assert!((m.variance_0_3 - var).abs() < 1e-12);
-        assert_eq!((m.bias_at_0, m.bias_at_1, m.bias_at_2, m.bias_at_3), (-4.0, 0.0, -4.0, -8.0));
-        assert_eq!(m.min_v_negative, Some(4.0));
-    }
-}
-
 /// Per-task mean over several runs' evaluations of the same tasks, with the
 /// per-task minimum and maximum over runs (SPEC §8: average over seeds first).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -201,8 +167,32 @@ impl SeedBand {
 }
 
 #[cfg(test)]
-mod seed_tests {
+mod tests {
     use super::*;
+
+    #[test]
+    fn navigation_summary_worked_by_hand() {
+        let r = |x: f64, y: f64, pre: f64, post: f64| EvalRecord { task_x: x, task_y: y, pre, post };
+        let records = [r(0.0, 0.0, -10.0, -4.0), r(0.5, -0.5, -20.0, -8.0), r(2.0, 0.0, -60.0, -30.0)];
+        let s = navigation_summary(&records, 0.5);
+        assert_eq!((s.tasks, s.mean_post, s.mean_pre), (3, -14.0, -30.0));
+        assert_eq!((s.mean_post_in_box, s.mean_pre_in_box), (-6.0, -15.0));
+    }
+
+    #[test]
+    fn velocity_metrics_worked_by_hand() {
+        // Scores 10 − 4·|v − 1| on v = 0, 0.5, …, 5: peak 10 at v = 1; 0 at v = 3.5 (not negative), −2 at v = 4.
+        let curve: Vec<(f64, f64)> = (0..=10).map(|i| 0.5 * i as f64).map(|v| (v, 10.0 - 4.0 * (v - 1.0f64).abs())).collect();
+        let m = velocity_metrics(&curve);
+        assert_eq!((m.highest_score, m.v_at_highest), (10.0, 1.0));
+        // v ∈ [0, 3]: 6, 8, 10, 8, 6, 4, 2 → mean 44/7; v ∈ [0, 5] adds 0, −2, −4, −6 → mean 32/11.
+        assert!((m.mean_0_3 - 44.0 / 7.0).abs() < 1e-12);
+        assert!((m.mean_0_5 - 32.0 / 11.0).abs() < 1e-12);
+        let var = [6.0, 8.0, 10.0, 8.0, 6.0, 4.0, 2.0].iter().map(|s: &f64| (s - 44.0 / 7.0).powi(2)).sum::<f64>() / 7.0;
+        assert!((m.variance_0_3 - var).abs() < 1e-12);
+        assert_eq!((m.bias_at_0, m.bias_at_1, m.bias_at_2, m.bias_at_3), (-4.0, 0.0, -4.0, -8.0));
+        assert_eq!(m.min_v_negative, Some(4.0));
+    }
 
     #[test]
     fn averaging_over_seeds_comes_before_the_metrics() {

@@ -14,7 +14,7 @@
 //!   streams.
 //! - **Numerics**: [`linalg`] (matrices, GEMM dispatch, CPU-specific batch
 //!   passes) and its AVX-512 kernel for 64-wide products.
-//! - **App**: [`cli`] (the `rmrl-gts` commands), [`run`] (a run's
+//! - **App**: [`cli`] (the `rmrl-gts` commands), [`run_config`] (a run's
 //!   configuration), [`eval`] (SPEC §8's evaluation and metrics), [`stats`]
 //!   and [`report`] (the paired comparison over seeds), [`plots`].
 
@@ -29,7 +29,7 @@ pub mod plots;
 pub mod policy;
 pub mod report;
 pub mod rollout;
-pub mod run;
+pub mod run_config;
 pub mod seeds;
 pub mod stats;
 pub mod trainer;

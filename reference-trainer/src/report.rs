@@ -5,7 +5,7 @@
 
 use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, navigation_summary, velocity_metrics};
-use crate::run::{RunConfig, StrategyName};
+use crate::run_config::{RunConfig, StrategyName};
 use crate::stats::{Direction, Paired, Verdict, paired};
 use serde::Serialize;
 

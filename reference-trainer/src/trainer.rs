@@ -6,7 +6,7 @@ use crate::linalg::Real;
 use crate::maml::{Inner, StepReport, TaskStep, trpo_step};
 use crate::policy::Policy;
 use crate::rollout::sample;
-use crate::run::RunConfig;
+use crate::run_config::RunConfig;
 use crate::seeds::{Phase, stream};
 use rayon::prelude::*;
 use rmrl_gts_core::{Engine, Point, SNAPSHOT_VERSION};

@@ -176,7 +176,7 @@ fn resets_are_noisy_around_qpos0_and_leave_no_log_file() {
 mod learning {
     use rmrl_gts_trainer::env::EnvKind;
     use rmrl_gts_trainer::eval::evaluate;
-    use rmrl_gts_trainer::run::{RunConfig, StrategyName};
+    use rmrl_gts_trainer::run_config::{RunConfig, StrategyName};
     use rmrl_gts_trainer::trainer::{State, run_epoch};
 
     fn gain(strategy: StrategyName) -> (f64, f64) {

@@ -12,7 +12,7 @@
 
 use clap::ValueEnum;
 use rmrl_gts_trainer::env::EnvKind;
-use rmrl_gts_trainer::run::RunConfig;
+use rmrl_gts_trainer::run_config::RunConfig;
 use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
 
 #[global_allocator]
