@@ -36,8 +36,9 @@ fn features<F: Float>(batch: &Batch<F>) -> DMatrix<f64> {
 }
 
 /// The baseline's value of every row: ridge least squares of the returns on
-/// the features, reg 1e-5 raised ×10 up to 5 times if the solve fails.
-pub fn baseline_values<F: Float>(batch: &Batch<F>, returns: &[f64]) -> Vec<f64> {
+/// the features, reg 1e-5 raised ×10 up to 5 times if the solve fails; `None`
+/// if all five fail.
+pub fn baseline_values<F: Float>(batch: &Batch<F>, returns: &[f64]) -> Option<Vec<f64>> {
     let x = features(batch);
     let y = DVector::from_column_slice(returns);
     let xtx = x.transpose() * &x;
@@ -48,12 +49,12 @@ pub fn baseline_values<F: Float>(batch: &Batch<F>, returns: &[f64]) -> Vec<f64> 
         if let Some(chol) = a.cholesky() {
             let coeffs = chol.solve(&xty);
             if coeffs.iter().all(|c| c.is_finite()) {
-                return (&x * coeffs).iter().copied().collect();
+                return Some((&x * coeffs).iter().copied().collect());
             }
         }
         reg *= 10.0;
     }
-    vec![0.0; returns.len()]
+    None
 }
 
 /// GAE(γ, λ) against `values` (the value after an episode's last step is 0),
@@ -78,10 +79,14 @@ pub fn advantages<F: Float>(batch: &Batch<F>, values: &[f64], gamma: f64, lambda
 }
 
 /// Normalised GAE advantages of a batch with its own fitted baseline.
-pub fn batch_advantages<F: Float>(batch: &Batch<F>, gamma: f64, lambda: f64) -> Vec<f64> {
+/// A batch's advantages against its own baseline, and whether that baseline
+/// was fitted: where every solve fails its values are 0 (the advantages are
+/// then the returns' GAE), and the caller says so.
+pub fn batch_advantages<F: Float>(batch: &Batch<F>, gamma: f64, lambda: f64) -> (Vec<f64>, bool) {
     let returns = discounted_returns(batch, gamma);
     let values = baseline_values(batch, &returns);
-    advantages(batch, &values, gamma, lambda)
+    let fitted = values.is_some();
+    (advantages(batch, &values.unwrap_or_else(|| vec![0.0; returns.len()]), gamma, lambda), fitted)
 }
 
 #[cfg(test)]
@@ -97,7 +102,6 @@ mod tests {
             rewards: vec![1.0, 2.0, 3.0, -1.0, 4.0],
             episodes: vec![0..3, 3..5],
             env_time: Default::default(),
-            policy_time: Default::default(),
         }
     }
 
@@ -127,7 +131,8 @@ mod tests {
     #[test]
     fn normalised_advantages_have_zero_weighted_mean_and_unit_weighted_variance() {
         let b = batch();
-        let adv = batch_advantages(&b, 0.99, 1.0);
+        let (adv, fitted) = batch_advantages(&b, 0.99, 1.0);
+        assert!(fitted);
         let w = b.weights();
         let mean: f64 = adv.iter().zip(&w).map(|(a, w)| a * w).sum();
         let var: f64 = adv.iter().zip(&w).map(|(a, w)| w * (a - mean).powi(2)).sum();
@@ -150,13 +155,23 @@ mod tests {
             rewards: vec![0.0; 8],
             episodes: vec![0..4, 4..8],
             env_time: Default::default(),
-            policy_time: Default::default(),
         };
         let t = b.time_steps();
         let target: Vec<f64> = (0..8).map(|i| 2.0 + 3.0 * b.obs.row(i)[0] - t[i] as f64 / 100.0).collect();
-        let v = baseline_values(&b, &target);
+        let v = baseline_values(&b, &target).unwrap();
         for (v, y) in v.iter().zip(&target) {
             assert!((v - y).abs() < 1e-3, "{v} vs {y}");
         }
+    }
+
+    #[test]
+    fn a_baseline_that_cannot_be_fitted_says_so() {
+        // A NaN observation poisons every solve: no values, and advantages against 0.
+        let mut b = batch();
+        b.obs.data[1] = f64::NAN;
+        assert!(baseline_values(&b, &discounted_returns(&b, 0.9)).is_none());
+        let (adv, fitted) = batch_advantages(&b, 0.9, 1.0);
+        assert!(!fitted);
+        assert_eq!(adv.len(), 5);
     }
 }

@@ -33,7 +33,11 @@ pub fn evaluate(config: &RunConfig, theta: &[Real], tasks: &[Point], episodes: u
             let (kind, horizon) = (config.env, config.horizon);
             let pre = sample(kind, &policy, theta, task, episodes, horizon, &mut stream(seed, u64::MAX, i as u64, Phase::EvalPre));
             let pre_score = pre.mean_return();
-            let adapted = Inner::new(&policy, theta, pre, &config.hyper).adapted;
+            let inner = Inner::new(&policy, theta, pre, &config.hyper);
+            if !inner.baseline_fitted {
+                eprintln!("warning: evaluation, test task {i} ({task:?}): the linear baseline failed all 5 ridge solves; its values are 0");
+            }
+            let adapted = inner.adapted;
             let post = sample(kind, &policy, &adapted, task, episodes, horizon, &mut stream(seed, u64::MAX, i as u64, Phase::EvalPost));
             EvalRecord { task_x: task[0], task_y: task[1], pre: pre_score, post: post.mean_return() }
         })

@@ -50,16 +50,18 @@ pub struct Inner<F> {
     linearisation: Linearisation<F>,
     /// θ' = θ − α∇L_in(θ).
     pub adapted: Vec<F>,
+    /// False when every ridge solve of the train episodes' baseline failed (values 0).
+    pub baseline_fitted: bool,
 }
 
 impl<F: Float> Inner<F> {
     pub fn new(policy: &Policy, theta: &[F], train: Batch<F>, hyper: &Hyper) -> Self {
-        let coeffs = loss_coefficients(&train, hyper);
+        let (coeffs, baseline_fitted) = loss_coefficients(&train, hyper);
         let obj = Objective { obs: &train.obs, actions: &train.actions, coeffs: &coeffs };
         let forward = policy.forward(theta, obj.obs);
         let (grad, backward) = policy.gradient_with_passes(theta, obj, &forward);
         let adapted = step(theta, &grad, hyper.fast_lr);
-        Inner { train, coeffs, linearisation: Linearisation { forward, backward, cache: None }, adapted }
+        Inner { train, coeffs, linearisation: Linearisation { forward, backward, cache: None }, adapted, baseline_fitted }
     }
 
     fn objective(&self) -> Objective<'_, F> {
@@ -76,10 +78,10 @@ impl<F: Float> Inner<F> {
     }
 }
 
-/// c_t = −w_t·A_t for a batch's own normalised advantages.
-fn loss_coefficients<F: Float>(batch: &Batch<F>, hyper: &Hyper) -> Vec<F> {
-    let adv = batch_advantages(batch, hyper.gamma, hyper.gae_lambda);
-    batch.weights().iter().zip(&adv).map(|(w, a)| F::of(-w * a)).collect()
+/// c_t = −w_t·A_t for a batch's own normalised advantages, and whether its baseline was fitted.
+fn loss_coefficients<F: Float>(batch: &Batch<F>, hyper: &Hyper) -> (Vec<F>, bool) {
+    let (adv, fitted) = batch_advantages(batch, hyper.gamma, hyper.gae_lambda);
+    (batch.weights().iter().zip(&adv).map(|(w, a)| F::of(-w * a)).collect(), fitted)
 }
 
 /// θ − α·g.
@@ -101,6 +103,8 @@ pub struct TaskStep<F> {
     valid_log_prob: Vec<f64>,
     /// The products' batch-sized buffers, reused across the conjugate gradient.
     scratch: Scratch<F>,
+    /// False when every ridge solve of the valid episodes' baseline failed (values 0).
+    pub valid_baseline_fitted: bool,
 }
 
 impl<F: Float> TaskStep<F> {
@@ -109,11 +113,12 @@ impl<F: Float> TaskStep<F> {
             let lin = &inner.linearisation;
             inner.linearisation.cache = Some(policy.first_layer_cache(&inner.train.obs, &lin.forward, &lin.backward));
         }
-        let valid_coeffs = loss_coefficients(&valid, hyper);
+        let (valid_coeffs, valid_baseline_fitted) = loss_coefficients(&valid, hyper);
         let valid_forward = policy.forward(&inner.adapted, &valid.obs);
         let valid_log_prob = policy.log_prob(&inner.adapted, &valid_forward, &valid.actions);
         let valid_weights = valid.weights().iter().map(|&w| F::of(w)).collect();
-        TaskStep { valid_weights, inner, valid, valid_coeffs, valid_forward, valid_log_prob, scratch: Scratch::default() }
+        let scratch = Scratch::default();
+        TaskStep { valid_weights, inner, valid, valid_coeffs, valid_forward, valid_log_prob, scratch, valid_baseline_fitted }
     }
 
     fn valid_objective(&self) -> Objective<'_, F> {
@@ -289,7 +294,6 @@ mod tests {
             rewards: (0..n).map(|_| -rng.next_unit()).collect(),
             episodes,
             env_time: Default::default(),
-            policy_time: Default::default(),
         }
     }
 

@@ -16,9 +16,8 @@ pub struct Batch<F> {
     pub actions: Mat<F>,
     pub rewards: Vec<f64>,
     pub episodes: Vec<Range<usize>>,
-    /// Time spent in the environments' steps (physics) and in the policy.
+    /// Time spent in the environments' steps (physics).
     pub env_time: Duration,
-    pub policy_time: Duration,
 }
 
 impl<F: Float> Batch<F> {
@@ -73,16 +72,14 @@ pub fn sample<F: Float>(
     let mut trace: Vec<(Vec<F>, Vec<F>, Vec<f64>)> = vec![Default::default(); episodes];
     let mut active: Vec<usize> = (0..episodes).collect();
     let mut action = vec![0.0; act_dim];
-    let (mut env_time, mut policy_time) = (Duration::ZERO, Duration::ZERO);
+    let mut env_time = Duration::ZERO;
     for _ in 0..horizon {
         if active.is_empty() {
             break;
         }
-        let clock = Instant::now();
         let obs = Mat::from_vec(active.len(), obs_dim, active.iter().flat_map(|&e| current.row(e).iter().copied()).collect());
         let fwd = policy.forward(theta, &obs);
         let actions = policy.sample(theta, &fwd.mean, rng);
-        policy_time += clock.elapsed();
         let mut still = Vec::with_capacity(active.len());
         for (k, &e) in active.iter().enumerate() {
             let clock = Instant::now();
@@ -100,14 +97,8 @@ pub fn sample<F: Float>(
         }
         active = still;
     }
-    let mut batch = Batch {
-        obs: Mat::zeros(0, obs_dim),
-        actions: Mat::zeros(0, act_dim),
-        rewards: Vec::new(),
-        episodes: Vec::new(),
-        env_time,
-        policy_time,
-    };
+    let mut batch =
+        Batch { obs: Mat::zeros(0, obs_dim), actions: Mat::zeros(0, act_dim), rewards: Vec::new(), episodes: Vec::new(), env_time };
     for (o, a, r) in trace {
         let start = batch.rewards.len();
         batch.obs.data.extend(o);

@@ -137,7 +137,17 @@ fn task_step(
     sampling += clock.elapsed();
     let record = TaskRecord { epoch, task_x: task[0], task_y: task[1], pre: inner.train.mean_return(), post: valid.mean_return() };
     let times = TaskTimes { sampling, physics: inner.train.env_time + valid.env_time, inner: inner_time };
-    (TaskStep::new(policy, inner, valid, h), record, times)
+    let step = TaskStep::new(policy, inner, valid, h);
+    for (fitted, episodes) in [(step.inner.baseline_fitted, "train"), (step.valid_baseline_fitted, "valid")] {
+        if !fitted {
+            eprintln!(
+                "warning: epoch {epoch}, task {index} ({:?}): the linear baseline of the {episodes} episodes failed all 5 ridge solves; \
+                 its values are 0",
+                task
+            );
+        }
+    }
+    (step, record, times)
 }
 
 /// Runs one epoch: engine tasks → adaptation → engine record → TRPO step.

@@ -176,6 +176,8 @@ fn main() {
         let physics = part(|r| r.physics_s);
         println!("  total / physics      {:>8.2}x (target <= 1.5)", total / physics);
     } else {
-        println!("  pytorch-maml-rl, same config, this machine kind: 8.1 s  ->  {:.1}x", 8.1 / total);
+        // Not measured here: the figure ../shared/NOTES.md records for the peer on this machine kind.
+        println!("  pytorch-maml-rl, same config: 8.1 s per meta-iteration as recorded in ../shared/NOTES.md (not measured by this bench)");
+        println!("  ratio to that recorded figure: {:.1}x", 8.1 / total);
     }
 }
