@@ -11,6 +11,7 @@
 //! is k × 64 floats against the m × k × 64 products. Every element of C is a
 //! sum over p in increasing order, so the results do not depend on threads.
 
+use crate::linalg::Strided;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
@@ -34,84 +35,60 @@ pub fn available() -> bool {
     }
 }
 
-/// C ← α·A·B + β·C with C row-major m × 64 (row stride 64), A[i, p] at
-/// `a[i·rsa + p·csa]`, B[p, j] at `b[p·rsb + j·csb]`. With β = 0, C's old
-/// contents are not read. Returns false, touching nothing, if the CPU lacks
-/// AVX-512.
+/// C ← α·A·B + β·C with A m × k, C row-major m × 64 (row stride 64). With
+/// β = 0, C's old contents are not read. Returns false, touching nothing, if
+/// the CPU lacks AVX-512.
 ///
 /// # Safety
 /// The strides must address only elements inside the buffers behind `a`, `b`
 /// and `c` (c: m·64 floats), and `c` must not overlap `a` or `b`.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn gemm(
-    m: usize,
-    k: usize,
-    alpha: f32,
-    a: *const f32,
-    rsa: isize,
-    csa: isize,
-    b: *const f32,
-    rsb: isize,
-    csb: isize,
-    beta: f32,
-    c: *mut f32,
-) -> bool {
+pub unsafe fn gemm((m, k): (usize, usize), alpha: f32, a: Strided<*const f32>, b: Strided<*const f32>, beta: f32, c: *mut f32) -> bool {
     #[cfg(target_arch = "x86_64")]
     if available() {
         let mut packed: Vec<f32> = Vec::new();
-        let (b, rsb) = if csb == 1 {
-            (b, rsb)
+        let b = if b.cols == 1 {
+            b
         } else {
             packed.resize(k * WIDTH, 0.0);
             for (p, row) in packed.chunks_exact_mut(WIDTH).enumerate() {
                 for (j, x) in row.iter_mut().enumerate() {
                     // SAFETY: the caller's contract covers every B[p, j].
-                    *x = unsafe { *b.offset(p as isize * rsb + j as isize * csb) };
+                    *x = unsafe { *b.ptr.offset(p as isize * b.rows + j as isize * b.cols) };
                 }
             }
-            (packed.as_ptr(), WIDTH as isize)
+            Strided { ptr: packed.as_ptr(), rows: WIDTH as isize, cols: 1 }
         };
         // SAFETY: AVX-512F is present; the pointers are the caller's, or the packed copy.
-        unsafe { gemm_avx512(m, k, alpha, a, rsa, csa, b, rsb, beta, c) };
+        unsafe { gemm_avx512((m, k), alpha, a, b, beta, c) };
         return true;
     }
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = (m, k, alpha, a, rsa, csa, b, rsb, csb, beta, c);
+    let _ = (m, k, alpha, a, b, beta, c);
     false
 }
 
-/// `gemm` with B's rows contiguous.
+/// `gemm` with B's rows contiguous (`b.cols` = 1).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn gemm_avx512(
-    m: usize,
-    k: usize,
-    alpha: f32,
-    a: *const f32,
-    rsa: isize,
-    csa: isize,
-    b: *const f32,
-    rsb: isize,
-    beta: f32,
-    c: *mut f32,
-) {
+unsafe fn gemm_avx512((m, k): (usize, usize), alpha: f32, a: Strided<*const f32>, b: Strided<*const f32>, beta: f32, c: *mut f32) {
+    // Row i's start is only formed by wrapping arithmetic: with no rows left
+    // (or k = 0) it need not lie in A.
+    let rows_from = |i: usize| Strided { ptr: a.ptr.wrapping_offset(i as isize * a.rows), ..a };
     let mut i = 0;
     while i + TILE_ROWS <= m {
         // SAFETY: rows i..i + TILE_ROWS are inside C and A.
-        unsafe { tile::<TILE_ROWS>(k, alpha, a.wrapping_offset(i as isize * rsa), rsa, csa, b, rsb, beta, c.add(i * WIDTH)) };
+        unsafe { tile::<TILE_ROWS>(k, alpha, rows_from(i), b, beta, c.add(i * WIDTH)) };
         i += TILE_ROWS;
     }
-    // SAFETY: as above, for the last m − i rows. Row i's start is only formed by
-    // wrapping arithmetic: with no rows left (or k = 0) it need not lie in A.
+    // SAFETY: as above, for the last m − i rows.
     unsafe {
-        let (a, c) = (a.wrapping_offset(i as isize * rsa), c.add(i * WIDTH));
+        let (a, c) = (rows_from(i), c.add(i * WIDTH));
         match m - i {
-            1 => tile::<1>(k, alpha, a, rsa, csa, b, rsb, beta, c),
-            2 => tile::<2>(k, alpha, a, rsa, csa, b, rsb, beta, c),
-            3 => tile::<3>(k, alpha, a, rsa, csa, b, rsb, beta, c),
-            4 => tile::<4>(k, alpha, a, rsa, csa, b, rsb, beta, c),
-            5 => tile::<5>(k, alpha, a, rsa, csa, b, rsb, beta, c),
+            1 => tile::<1>(k, alpha, a, b, beta, c),
+            2 => tile::<2>(k, alpha, a, b, beta, c),
+            3 => tile::<3>(k, alpha, a, b, beta, c),
+            4 => tile::<4>(k, alpha, a, b, beta, c),
+            5 => tile::<5>(k, alpha, a, b, beta, c),
             _ => {}
         }
     }
@@ -122,26 +99,15 @@ unsafe fn gemm_avx512(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
-#[allow(clippy::too_many_arguments)]
-unsafe fn tile<const R: usize>(
-    k: usize,
-    alpha: f32,
-    a: *const f32,
-    rsa: isize,
-    csa: isize,
-    b: *const f32,
-    rsb: isize,
-    beta: f32,
-    c: *mut f32,
-) {
+unsafe fn tile<const R: usize>(k: usize, alpha: f32, a: Strided<*const f32>, b: Strided<*const f32>, beta: f32, c: *mut f32) {
     let mut acc = [[_mm512_setzero_ps(); 4]; R];
     for p in 0..k as isize {
         // SAFETY: row p of B and A[r, p] for r < R are inside the caller's buffers.
         unsafe {
-            let row = b.offset(p * rsb);
+            let row = b.ptr.offset(p * b.rows);
             let bv = [_mm512_loadu_ps(row), _mm512_loadu_ps(row.add(16)), _mm512_loadu_ps(row.add(32)), _mm512_loadu_ps(row.add(48))];
             for (r, acc) in acc.iter_mut().enumerate() {
-                let av = _mm512_set1_ps(*a.offset(r as isize * rsa + p * csa));
+                let av = _mm512_set1_ps(*a.ptr.offset(r as isize * a.rows + p * a.cols));
                 for q in 0..4 {
                     acc[q] = _mm512_fmadd_ps(av, bv[q], acc[q]);
                 }
@@ -190,7 +156,8 @@ mod tests {
                 let old: Vec<f32> = (0..m * WIDTH).map(|_| next()).collect();
                 let mut c = if beta == 0.0 { vec![f32::NAN; m * WIDTH] } else { old.clone() };
                 // SAFETY: the strides address exactly the m × k and k × 64 buffers.
-                assert!(unsafe { gemm(m, k, alpha, a.as_ptr(), rsa, csa, b.as_ptr(), rsb, csb, beta, c.as_mut_ptr()) });
+                let (sa, sb) = (Strided { ptr: a.as_ptr(), rows: rsa, cols: csa }, Strided { ptr: b.as_ptr(), rows: rsb, cols: csb });
+                assert!(unsafe { gemm((m, k), alpha, sa, sb, beta, c.as_mut_ptr()) });
                 for i in 0..m {
                     for j in 0..WIDTH {
                         let terms = (0..k).map(|p| {

@@ -44,27 +44,28 @@ pub trait Float:
     /// tanh: the library's for f64; for f32 a rational approximation within
     /// 4e-7 of the true value (see `fast_tanh`), 13× faster than `f32::tanh`.
     fn tanh(self) -> Self;
-    /// C ← α·A·B + β·C: matrixmultiply's, for f32 after `kernel64` (see `sgemm`).
+    /// C ← α·A·B + β·C for A m × k, B k × n: matrixmultiply's, for f32 after
+    /// `kernel64` (see `sgemm`).
     ///
     /// # Safety
     /// The strides must address only elements inside the three buffers.
-    #[allow(clippy::too_many_arguments)]
     unsafe fn gemm_raw(
-        m: usize,
-        k: usize,
-        n: usize,
+        mkn: (usize, usize, usize),
         alpha: Self,
-        a: *const Self,
-        rsa: isize,
-        csa: isize,
-        b: *const Self,
-        rsb: isize,
-        csb: isize,
+        a: Strided<*const Self>,
+        b: Strided<*const Self>,
         beta: Self,
-        c: *mut Self,
-        rsc: isize,
-        csc: isize,
+        c: Strided<*mut Self>,
     );
+}
+
+/// An operand of a raw GEMM: its first element and its row and column strides
+/// (element (i, j) at `ptr + i·rows + j·cols`), as matrixmultiply takes them.
+#[derive(Clone, Copy, Debug)]
+pub struct Strided<P> {
+    pub ptr: P,
+    pub rows: isize,
+    pub cols: isize,
 }
 
 /// `Float` for a primitive float: its matrixmultiply GEMM and its tanh.
@@ -87,60 +88,59 @@ macro_rules! impl_float {
             }
             #[inline]
             unsafe fn gemm_raw(
-                m: usize,
-                k: usize,
-                n: usize,
+                mkn: (usize, usize, usize),
                 alpha: Self,
-                a: *const Self,
-                rsa: isize,
-                csa: isize,
-                b: *const Self,
-                rsb: isize,
-                csb: isize,
+                a: Strided<*const Self>,
+                b: Strided<*const Self>,
                 beta: Self,
-                c: *mut Self,
-                rsc: isize,
-                csc: isize,
+                c: Strided<*mut Self>,
             ) {
                 // SAFETY: forwarded from the caller's contract.
-                unsafe { $gemm(m, k, n, alpha, a, rsa, csa, b, rsb, csb, beta, c, rsc, csc) }
+                unsafe { $gemm(mkn, alpha, a, b, beta, c) }
             }
         }
     };
 }
 
-impl_float!(f64, matrixmultiply::dgemm, f64::tanh);
+impl_float!(f64, dgemm, f64::tanh);
 impl_float!(f32, sgemm, fast_tanh);
+
+/// f64 products: matrixmultiply's.
+///
+/// # Safety
+/// As `Float::gemm_raw`.
+unsafe fn dgemm(
+    (m, k, n): (usize, usize, usize),
+    alpha: f64,
+    a: Strided<*const f64>,
+    b: Strided<*const f64>,
+    beta: f64,
+    c: Strided<*mut f64>,
+) {
+    // SAFETY: forwarded from the caller's contract.
+    unsafe { matrixmultiply::dgemm(m, k, n, alpha, a.ptr, a.rows, a.cols, b.ptr, b.rows, b.cols, beta, c.ptr, c.rows, c.cols) }
+}
 
 /// f32 products: outputs 64 columns wide (the hidden layers') by `kernel64`
 /// where the CPU has AVX-512, everything else by matrixmultiply.
 ///
 /// # Safety
 /// As `Float::gemm_raw`.
-#[allow(clippy::too_many_arguments)]
 unsafe fn sgemm(
-    m: usize,
-    k: usize,
-    n: usize,
+    (m, k, n): (usize, usize, usize),
     alpha: f32,
-    a: *const f32,
-    rsa: isize,
-    csa: isize,
-    b: *const f32,
-    rsb: isize,
-    csb: isize,
+    a: Strided<*const f32>,
+    b: Strided<*const f32>,
     beta: f32,
-    c: *mut f32,
-    rsc: isize,
-    csc: isize,
+    c: Strided<*mut f32>,
 ) {
-    let row_major_64 = n == kernel64::WIDTH && rsc == n as isize && csc == 1;
+    let row_major_64 = n == kernel64::WIDTH && c.rows == n as isize && c.cols == 1;
     // SAFETY: the caller's contract, and C row-major m × 64 as kernel64 needs.
-    if row_major_64 && unsafe { kernel64::gemm(m, k, alpha, a, rsa, csa, b, rsb, csb, beta, c) } {
+    if row_major_64 && unsafe { kernel64::gemm((m, k), alpha, a, b, beta, c.ptr) } {
         return;
     }
     // SAFETY: forwarded from the caller's contract.
-    unsafe { matrixmultiply::sgemm(m, k, n, alpha, a, rsa, csa, b, rsb, csb, beta, c, rsc, csc) }
+    unsafe { matrixmultiply::sgemm(m, k, n, alpha, a.ptr, a.rows, a.cols, b.ptr, b.rows, b.cols, beta, c.ptr, c.rows, c.cols) }
 }
 
 /// tanh in f32 by the 13/6 rational minimax approximation that Eigen uses
@@ -321,20 +321,12 @@ pub fn gemm<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut
     // strides address inside the three slices; `c` is borrowed mutably alone.
     unsafe {
         F::gemm_raw(
-            m,
-            k,
-            n,
+            (m, k, n),
             alpha,
-            a.data.as_ptr(),
-            a.row_stride,
-            a.col_stride,
-            b.data.as_ptr(),
-            b.row_stride,
-            b.col_stride,
+            Strided { ptr: a.data.as_ptr(), rows: a.row_stride, cols: a.col_stride },
+            Strided { ptr: b.data.as_ptr(), rows: b.row_stride, cols: b.col_stride },
             beta,
-            c.as_mut_ptr(),
-            n as isize,
-            1,
+            Strided { ptr: c.as_mut_ptr(), rows: n as isize, cols: 1 },
         );
     }
 }
