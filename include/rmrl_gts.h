@@ -19,32 +19,43 @@
 // [−L, L]²; difficulty max(|x|, |y|).
 #define RMRL_GTS_SPACE_SYMMETRIC_2D 2
 
+// MAML's baseline: uniform over the box at every epoch.
 #define RMRL_GTS_STRATEGY_UNIFORM 0
 
+// Approach I alone: region restriction, uniform within each region.
 #define RMRL_GTS_STRATEGY_APPROACH1 1
 
+// Approach II alone: δ-mixed prioritised sampling over the whole box.
 #define RMRL_GTS_STRATEGY_APPROACH2 2
 
+// Both approaches: RMRL-GTS.
 #define RMRL_GTS_STRATEGY_RMRL_GTS 3
 
+// The paper's Eq. (method2-1) as printed: c_i = i, f = Σ c_i R / n.
 #define RMRL_GTS_WEIGHT_PAPER 0
 
+// An epoch-weighted mean: c_i = i + 1, f = Σ c_i R / Σ c_i.
 #define RMRL_GTS_WEIGHT_WEIGHTED_MEAN 1
 
 // The whole box.
 #define RMRL_GTS_REGION_ALL 0
 
+// T_easy.
 #define RMRL_GTS_REGION_EASY 1
 
+// T_middle.
 #define RMRL_GTS_REGION_MIDDLE 2
 
+// T_difficult.
 #define RMRL_GTS_REGION_DIFFICULT 3
 
-// Capacities fixed at compile time.
+// Tasks per epoch the engine can hold (capacities are fixed at compile time).
 #define RMRL_GTS_MAX_TASKS 256
 
+// Bins per axis the engine can hold.
 #define RMRL_GTS_MAX_BINS_PER_AXIS 64
 
+// The largest snapshot any engine writes, in bytes.
 #define RMRL_GTS_MAX_SNAPSHOT_LEN 86134
 
 // The status every entry point returns: `RMRL_GTS_OK` (0) or the reason the
@@ -125,8 +136,11 @@ typedef struct RmrlGtsEngine RmrlGtsEngine;
 // `RMRL_GTS_STRATEGY_*` and `RMRL_GTS_WEIGHT_*` codes; any other value is an
 // error, never undefined behaviour. Symmetric kinds need tau_min = −tau_max.
 typedef struct RmrlGtsConfig {
+  // An `RMRL_GTS_SPACE_*` code.
   int32_t space_kind;
+  // An `RMRL_GTS_STRATEGY_*` code.
   int32_t strategy;
+  // An `RMRL_GTS_WEIGHT_*` code.
   int32_t weight_mode;
   // N: tasks per epoch, 1 ..= RMRL_GTS_MAX_TASKS.
   uint32_t tasks_per_epoch;
@@ -134,7 +148,9 @@ typedef struct RmrlGtsConfig {
   uint32_t n_epoch;
   // n_interval: number of region expansions.
   uint32_t n_interval;
+  // τmin: the low end of every axis (symmetric kinds: −τmax).
   double tau_min;
+  // τmax: the high end of every axis.
   double tau_max;
   // dτ_bin.
   double bin_width;
@@ -149,9 +165,13 @@ typedef struct RmrlGtsConfig {
 // m1 ≤ d < m2 (up to d_max inclusive once m2 ≥ d_max), T_difficult the rest.
 // A region need not hold a bin centre: draws come from its own bounds.
 typedef struct RmrlGtsRegions {
+  // τ_mean: the difficulty of the epoch-0 task scored closest to the mean.
   double tau_mean;
+  // T_middle's lower bound.
   double m1;
+  // T_middle's upper bound.
   double m2;
+  // Expansions applied so far, 0 ..= n_interval.
   uint32_t expansions;
 } RmrlGtsRegions;
 

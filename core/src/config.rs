@@ -52,6 +52,7 @@ pub enum Strategy {
 }
 
 impl Strategy {
+    /// Inverse of `code`, for bindings that receive integers.
     pub const fn from_code(code: i32) -> Result<Self, Error> {
         match code {
             0 => Ok(Strategy::Uniform),
@@ -62,6 +63,7 @@ impl Strategy {
         }
     }
 
+    /// The stable integer of this strategy (C ABI and snapshots).
     pub const fn code(self) -> i32 {
         self as i32
     }
@@ -87,6 +89,7 @@ pub enum WeightMode {
 }
 
 impl WeightMode {
+    /// Inverse of `code`, for bindings that receive integers.
     pub const fn from_code(code: i32) -> Result<Self, Error> {
         match code {
             0 => Ok(WeightMode::Paper),
@@ -95,6 +98,7 @@ impl WeightMode {
         }
     }
 
+    /// The stable integer of this mode (C ABI and snapshots).
     pub const fn code(self) -> i32 {
         self as i32
     }
@@ -104,10 +108,15 @@ impl WeightMode {
 /// symmetric kinds need `tau_min == -tau_max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
+    /// The task space and its difficulty.
     pub kind: SpaceKind,
+    /// How each epoch's tasks are drawn.
     pub strategy: Strategy,
+    /// How epochs weigh a bin's records in f.
     pub weight_mode: WeightMode,
+    /// τmin: the low end of every axis of the box.
     pub tau_min: f64,
+    /// τmax: the high end of every axis of the box.
     pub tau_max: f64,
     /// dτ_bin.
     pub bin_width: f64,
@@ -119,6 +128,7 @@ pub struct Config {
     pub n_epoch: u32,
     /// n_interval: how many times Approach I expands the regions.
     pub n_interval: u32,
+    /// The generator's seed, expanded by SplitMix64 (SPEC §6).
     pub seed: u64,
 }
 

@@ -42,10 +42,12 @@ impl Engine {
         })
     }
 
+    /// The configuration the engine was built with.
     pub fn config(&self) -> &Config {
         &self.config
     }
 
+    /// The binned task box.
     pub fn space(&self) -> &Space {
         &self.space
     }

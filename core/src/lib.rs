@@ -24,6 +24,7 @@
 //! the draws in [`Engine`], Approach I in [`Schedule`], Approach II in the
 //! score table and [`spline`].
 
+#![deny(missing_docs)]
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_debug_implementations)]

@@ -6,8 +6,11 @@ use crate::{Config, Point};
 /// One of the three task regions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Region {
+    /// T_easy: difficulty below m1.
     Easy = 0,
+    /// T_middle: difficulty in [m1, m2) (up to d_max once m2 ≥ d_max).
     Middle = 1,
+    /// T_difficult: the rest, not drawn from.
     Difficult = 2,
 }
 
@@ -27,7 +30,9 @@ impl Region {
 /// The region boundaries in force: T_easy d < m1, T_middle m1 ≤ d < m2, the rest difficult.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Regions {
+    /// T_middle's lower bound: T_easy is below it.
     pub m1: f64,
+    /// T_middle's upper bound: T_difficult starts there.
     pub m2: f64,
     /// Expansions applied so far, 0 ..= n_interval.
     pub expansions: u32,
@@ -70,6 +75,7 @@ impl Schedule {
         Schedule { tau_mean: best.1, expansions: 0 }
     }
 
+    /// τ_mean: the difficulty of the epoch-0 task scored closest to the mean.
     pub fn tau_mean(&self) -> f64 {
         self.tau_mean
     }

@@ -36,6 +36,7 @@ impl Space {
         }
     }
 
+    /// Coordinates per task: 1 or 2.
     pub const fn dim(&self) -> usize {
         self.kind.dim()
     }
@@ -48,6 +49,7 @@ impl Space {
         }
     }
 
+    /// Bins in all (nx · ny).
     pub const fn bin_count(&self) -> usize {
         let (nx, ny) = self.shape();
         nx * ny
@@ -95,6 +97,7 @@ impl Space {
         (b % nx, b / nx)
     }
 
+    /// The centre of bin `b`.
     pub fn centre(&self, b: usize) -> Point {
         let (ix, iy) = self.split(b);
         match self.kind {
@@ -103,6 +106,7 @@ impl Space {
         }
     }
 
+    /// The difficulty of bin `b`'s centre.
     pub fn bin_difficulty(&self, b: usize) -> f64 {
         self.difficulty(self.centre(b))
     }
@@ -126,6 +130,7 @@ impl Space {
         p[..self.dim()].iter().all(|&x| x.is_finite() && self.lo <= x && x <= self.hi)
     }
 
+    /// The bin holding task `p` (inside the box), by SPEC §2's one rule for edges.
     pub fn bin_of(&self, p: Point) -> usize {
         match self.kind {
             SpaceKind::Symmetric2D => self.axis_bin(p[1]) * self.per_axis + self.axis_bin(p[0]),

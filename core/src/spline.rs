@@ -30,6 +30,7 @@ pub struct Knots {
 }
 
 impl Knots {
+    /// The knots of a line: the points with `known[i]`, and their spline system's factors.
     pub fn new(xs: &[f64], known: &[bool]) -> Self {
         let mut k = Knots {
             len: 0,

@@ -11,6 +11,7 @@
 //! `rmrl_gts_engine_size` / `rmrl_gts_engine_align` / `rmrl_gts_init` into
 //! caller memory (no allocation anywhere; nothing to release).
 
+#![deny(missing_docs)]
 #![warn(clippy::undocumented_unsafe_blocks)]
 
 use core::ffi::{CStr, c_char, c_void};
@@ -146,20 +147,31 @@ pub const RMRL_GTS_SPACE_ONE_SIDED_1D: i32 = 0;
 pub const RMRL_GTS_SPACE_SYMMETRIC_1D: i32 = 1;
 /// [−L, L]²; difficulty max(|x|, |y|).
 pub const RMRL_GTS_SPACE_SYMMETRIC_2D: i32 = 2;
+/// MAML's baseline: uniform over the box at every epoch.
 pub const RMRL_GTS_STRATEGY_UNIFORM: i32 = 0;
+/// Approach I alone: region restriction, uniform within each region.
 pub const RMRL_GTS_STRATEGY_APPROACH1: i32 = 1;
+/// Approach II alone: δ-mixed prioritised sampling over the whole box.
 pub const RMRL_GTS_STRATEGY_APPROACH2: i32 = 2;
+/// Both approaches: RMRL-GTS.
 pub const RMRL_GTS_STRATEGY_RMRL_GTS: i32 = 3;
+/// The paper's Eq. (method2-1) as printed: c_i = i, f = Σ c_i R / n.
 pub const RMRL_GTS_WEIGHT_PAPER: i32 = 0;
+/// An epoch-weighted mean: c_i = i + 1, f = Σ c_i R / Σ c_i.
 pub const RMRL_GTS_WEIGHT_WEIGHTED_MEAN: i32 = 1;
 /// The whole box.
 pub const RMRL_GTS_REGION_ALL: i32 = 0;
+/// T_easy.
 pub const RMRL_GTS_REGION_EASY: i32 = 1;
+/// T_middle.
 pub const RMRL_GTS_REGION_MIDDLE: i32 = 2;
+/// T_difficult.
 pub const RMRL_GTS_REGION_DIFFICULT: i32 = 3;
-/// Capacities fixed at compile time.
+/// Tasks per epoch the engine can hold (capacities are fixed at compile time).
 pub const RMRL_GTS_MAX_TASKS: usize = 256;
+/// Bins per axis the engine can hold.
 pub const RMRL_GTS_MAX_BINS_PER_AXIS: usize = 64;
+/// The largest snapshot any engine writes, in bytes.
 pub const RMRL_GTS_MAX_SNAPSHOT_LEN: usize = 86_134;
 
 /// The engine's configuration. Integer fields take the `RMRL_GTS_SPACE_*`,
@@ -168,8 +180,11 @@ pub const RMRL_GTS_MAX_SNAPSHOT_LEN: usize = 86_134;
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct RmrlGtsConfig {
+    /// An `RMRL_GTS_SPACE_*` code.
     pub space_kind: i32,
+    /// An `RMRL_GTS_STRATEGY_*` code.
     pub strategy: i32,
+    /// An `RMRL_GTS_WEIGHT_*` code.
     pub weight_mode: i32,
     /// N: tasks per epoch, 1 ..= RMRL_GTS_MAX_TASKS.
     pub tasks_per_epoch: u32,
@@ -177,7 +192,9 @@ pub struct RmrlGtsConfig {
     pub n_epoch: u32,
     /// n_interval: number of region expansions.
     pub n_interval: u32,
+    /// τmin: the low end of every axis (symmetric kinds: −τmax).
     pub tau_min: f64,
+    /// τmax: the high end of every axis.
     pub tau_max: f64,
     /// dτ_bin.
     pub bin_width: f64,
@@ -194,9 +211,13 @@ pub struct RmrlGtsConfig {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RmrlGtsRegions {
+    /// τ_mean: the difficulty of the epoch-0 task scored closest to the mean.
     pub tau_mean: f64,
+    /// T_middle's lower bound.
     pub m1: f64,
+    /// T_middle's upper bound.
     pub m2: f64,
+    /// Expansions applied so far, 0 ..= n_interval.
     pub expansions: u32,
 }
 
