@@ -5,13 +5,14 @@ use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation
 use crate::plots;
 use crate::report;
 use crate::run_config::{RunConfig, StrategyName, WeightName};
-use crate::trainer::{Checkpoint, EpochRecord, State, TaskRecord, run_epoch};
+use crate::trainer::{Checkpoint, CsvLengths, EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rmrl_gts_core::Space;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::fs;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(Parser, Debug)]
@@ -154,12 +155,27 @@ pub fn resolve_config(args: &TrainArgs) -> CliResult<RunConfig> {
     Ok(c)
 }
 
+/// Writes a file so that a kill or a full disk at any moment leaves either
+/// the old file or the new one whole: a temporary file in the same folder,
+/// fsync, rename over the target, fsync of the folder.
+fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
+    let mut temporary = path.as_os_str().to_owned();
+    temporary.push(".tmp");
+    let temporary = PathBuf::from(temporary);
+    let mut file = fs::File::create(&temporary).map_err(io(&temporary))?;
+    file.write_all(bytes).map_err(io(&temporary))?;
+    file.sync_all().map_err(io(&temporary))?;
+    fs::rename(&temporary, path).map_err(io(path))?;
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    fs::File::open(folder).and_then(|f| f.sync_all()).map_err(io(folder))
+}
+
 fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
-    let mut w = csv::Writer::from_path(path).map_err(io(path))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r).map_err(io(path))?;
     }
-    w.flush().map_err(io(path))
+    write_atomic(path, &w.into_inner().map_err(|e| format!("{}: {e}", path.display()))?)
 }
 
 fn read_csv<T: DeserializeOwned>(path: &Path) -> CliResult<Vec<T>> {
@@ -177,7 +193,36 @@ fn append_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
 }
 
 fn write_json<T: Serialize>(path: &Path, value: &T) -> CliResult<()> {
-    fs::write(path, serde_json::to_string_pretty(value).map_err(io(path))?).map_err(io(path))
+    write_atomic(path, serde_json::to_string_pretty(value).map_err(io(path))?.as_bytes())
+}
+
+/// Makes the CSVs durable and returns their lengths, for the checkpoint that follows.
+fn sync_csvs(files: &RunFiles) -> CliResult<CsvLengths> {
+    let length = |path: &Path| -> CliResult<u64> {
+        let file = fs::File::open(path).map_err(io(path))?;
+        file.sync_all().map_err(io(path))?;
+        Ok(file.metadata().map_err(io(path))?.len())
+    };
+    Ok(CsvLengths { training: length(&files.training)?, epochs: length(&files.epochs)? })
+}
+
+/// Cuts each CSV back to the length its checkpoint records: rows of epochs
+/// after the checkpoint, and a row torn by a kill, go; the checkpointed
+/// history stays as it was written.
+fn truncate_csvs(files: &RunFiles, lengths: CsvLengths) -> CliResult<()> {
+    for (path, recorded) in [(&files.training, lengths.training), (&files.epochs, lengths.epochs)] {
+        let file = fs::OpenOptions::new().write(true).open(path).map_err(io(path))?;
+        let found = file.metadata().map_err(io(path))?.len();
+        if found < recorded {
+            return Err(format!(
+                "{}: {found} bytes, but its checkpoint records {recorded}: rows of checkpointed epochs are lost",
+                path.display()
+            ));
+        }
+        file.set_len(recorded).map_err(io(path))?;
+        file.sync_all().map_err(io(path))?;
+    }
+    Ok(())
 }
 
 /// The files of a run folder.
@@ -227,20 +272,20 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
         if requested != state.config {
             return Err("config.toml differs from the checkpoint's config".into());
         }
-        // Drop rows written after the checkpoint: they are re-run identically.
-        let keep = |e: u32| e < state.epoch;
-        let tasks: Vec<TaskRecord> = read_csv(&files.training)?.into_iter().filter(|r: &TaskRecord| keep(r.epoch)).collect();
-        let epochs: Vec<EpochRecord> = read_csv(&files.epochs)?.into_iter().filter(|r: &EpochRecord| keep(r.epoch)).collect();
-        write_csv(&files.training, &tasks)?;
-        write_csv(&files.epochs, &epochs)?;
-        State::resume(state)?
+        // Rows written after the checkpoint go: those epochs are re-run identically.
+        let lengths = state
+            .csv_lengths
+            .ok_or_else(|| format!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
+        let state = State::resume(state)?;
+        truncate_csvs(&files, lengths)?;
+        state
     } else {
         if files.checkpoint.exists() {
             return Err(format!("{} holds a run: pass --resume or choose another --out", args.out.display()));
         }
         fs::create_dir_all(&args.out).map_err(io(&args.out))?;
         let config = resolve_config(args)?;
-        fs::write(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?).map_err(io(&files.config))?;
+        write_atomic(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?.as_bytes())?;
         for f in [&files.training, &files.epochs] {
             let _ = fs::remove_file(f);
         }
@@ -260,7 +305,8 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
         bar.set_message(format!("return before {:8.2}  after {:8.2}", summary.mean_pre, summary.mean_post));
         bar.inc(1);
         if state.epoch % state.config.checkpoint_every.max(1) == 0 || state.epoch == stop {
-            write_json(&files.checkpoint, &state.checkpoint()?)?;
+            let checkpoint = Checkpoint { csv_lengths: Some(sync_csvs(&files)?), ..state.checkpoint()? };
+            write_json(&files.checkpoint, &checkpoint)?;
         }
     }
     bar.finish();

@@ -52,6 +52,20 @@ pub struct Checkpoint {
     pub epoch: u32,
     pub theta: Vec<Real>,
     pub engine: String,
+    /// How much of the run's CSVs belongs to this checkpoint (written by the
+    /// command line; absent in checkpoints of trainers before it).
+    #[serde(default)]
+    pub csv_lengths: Option<CsvLengths>,
+}
+
+/// Byte lengths of `training.csv` and `epochs.csv` when a checkpoint was
+/// written: rows are only appended, so the files up to these lengths are the
+/// history of the checkpointed epochs, and anything after them (rows of later
+/// epochs, a row torn by a kill) is cut on resume.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CsvLengths {
+    pub training: u64,
+    pub epochs: u64,
 }
 
 /// A run's live state: what a checkpoint holds, with the engine itself.
@@ -61,7 +75,8 @@ pub struct State {
     /// The next epoch to run.
     pub epoch: u32,
     pub theta: Vec<Real>,
-    pub engine: Engine,
+    /// Boxed: the engine is a 184 KB value, and a state moves between frames.
+    pub engine: Box<Engine>,
 }
 
 pub fn policy_for(config: &RunConfig) -> Policy {
@@ -71,7 +86,7 @@ pub fn policy_for(config: &RunConfig) -> Policy {
 impl State {
     pub fn new(config: RunConfig) -> Result<State, String> {
         config.env.check_available()?;
-        let engine = Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?;
+        let engine = Box::new(Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?);
         let theta = policy_for(&config).init(&mut stream(config.seed, 0, 0, Phase::Init));
         Ok(State { config, epoch: 0, theta, engine })
     }
@@ -84,7 +99,7 @@ impl State {
             .collect::<Option<Vec<u8>>>()
             .filter(|_| text.len().is_multiple_of(2))
             .ok_or("checkpoint engine: the snapshot is not hex")?;
-        let engine = Engine::restore(&bytes).map_err(|e| match e {
+        let engine = Box::new(Engine::restore(&bytes).map_err(|e| match e {
             rmrl_gts_core::Error::SnapshotVersion => {
                 let found = bytes.get(8..12).map_or(0, |v| u32::from_le_bytes([v[0], v[1], v[2], v[3]]));
                 format!(
@@ -93,7 +108,7 @@ impl State {
                 )
             }
             e => format!("checkpoint engine: {e}"),
-        })?;
+        })?);
         let Checkpoint { config, epoch, theta, .. } = checkpoint;
         Ok(State { config, epoch, theta, engine })
     }
@@ -103,7 +118,7 @@ impl State {
         let mut bytes = vec![0u8; self.engine.snapshot_len()];
         let n = self.engine.save(&mut bytes).map_err(|e| format!("engine snapshot: {e}"))?;
         let engine = bytes[..n].iter().map(|b| format!("{b:02x}")).collect();
-        Ok(Checkpoint { config: self.config.clone(), epoch: self.epoch, theta: self.theta.clone(), engine })
+        Ok(Checkpoint { config: self.config.clone(), epoch: self.epoch, theta: self.theta.clone(), engine, csv_lengths: None })
     }
 }
 

@@ -26,6 +26,14 @@ fn train_resume_and_eval_write_their_results() {
     let first = train(&TrainArgs { stop_after: Some(2), ..tiny(dir.clone()) }).unwrap();
     assert_eq!(first.epoch, 2);
     assert!(train(&tiny(dir.clone())).is_err(), "an existing run is not overwritten");
+    // A row torn by a kill mid-append, and a whole row of an epoch after the checkpoint:
+    // resume cuts both and keeps the checkpointed history.
+    use std::io::Write;
+    let append = |path: &std::path::Path, text: &str| {
+        std::fs::OpenOptions::new().append(true).open(path).unwrap().write_all(text.as_bytes()).unwrap()
+    };
+    append(&files.training, "2,0.1,0.2,-3");
+    append(&files.epochs, "2,-1.0,-2.0,true,1.0,0.001,0.1,0.0,0.1,0.1,0.1,0.1\n");
     let resumed = train(&TrainArgs { resume: true, ..tiny(dir.clone()) }).unwrap();
     assert_eq!(resumed.epoch, 4);
 

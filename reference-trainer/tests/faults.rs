@@ -1,0 +1,86 @@
+//! A run survives a kill at any moment. The trainer is killed inside its N-th
+//! write(2) by strace's fault injection (deterministic, not a timing race),
+//! for many N: inside CSV appends, inside the checkpoint's write, inside the
+//! figures'. Each killed run is then resumed and must end bit for bit where an
+//! uninterrupted run ends: the same θ, the same training.csv, the same
+//! epochs.csv but for its timing columns.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_rmrl-gts");
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rmrl-gts-faults-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn train(out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.arg("train").arg("--out").arg(out);
+    c.args(["--epochs", "4", "--tasks", "4", "--episodes", "3", "--horizon", "20", "--checkpoint-every", "1"]).args(extra);
+    c
+}
+
+fn run(mut c: Command) -> std::process::ExitStatus {
+    c.stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).status().expect("run the trainer")
+}
+
+/// θ, training.csv, and epochs.csv's columns before the timing ones.
+fn outcome(dir: &Path) -> (serde_json::Value, String, Vec<String>) {
+    let checkpoint: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap()).unwrap();
+    let epochs = std::fs::read_to_string(dir.join("epochs.csv")).unwrap();
+    let epochs = epochs.lines().map(|l| l.split(',').take(6).collect::<Vec<_>>().join(",")).collect();
+    (checkpoint["theta"].clone(), std::fs::read_to_string(dir.join("training.csv")).unwrap(), epochs)
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
+    }
+}
+
+#[test]
+fn a_run_killed_inside_any_write_resumes_to_the_same_end() {
+    let strace = Command::new("strace").arg("-V").output();
+    assert!(strace.is_ok_and(|o| o.status.success()), "this test needs strace (Debian package strace)");
+
+    let reference = scratch("reference");
+    assert!(run(train(&reference, &[])).success());
+    let expected = outcome(&reference);
+
+    // Two epochs done and checkpointed: the starting point of every killed resume.
+    let start = scratch("start");
+    assert!(run(train(&start, &["--stop-after", "2"])).success());
+
+    let (mut killed, mut inside_checkpoint) = (0, 0);
+    for n in (1..=12).chain([16, 24, 40, 80]) {
+        let dir = scratch(&format!("kill-{n}"));
+        copy_dir(&start, &dir);
+        let mut c = Command::new("strace");
+        c.args(["-f", "-qq", "-o", "/dev/null", "-e", "trace=write", "-e", &format!("inject=write:signal=KILL:when={n}")]);
+        c.arg(BIN).arg("train").arg("--resume").arg("--out").arg(&dir);
+        if !run(c).success() {
+            killed += 1;
+        }
+        if dir.join("checkpoint.json.tmp").exists() {
+            // Killed between the temporary file's creation and its rename: the
+            // checkpoint in force must still be whole.
+            inside_checkpoint += 1;
+            serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap()).unwrap();
+        }
+        let mut resume = Command::new(BIN);
+        resume.arg("train").arg("--resume").arg("--out").arg(&dir);
+        assert!(run(resume).success(), "resume after a kill at write {n}");
+        assert_eq!(outcome(&dir), expected, "kill at write {n}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    assert!(killed >= 10, "only {killed} of the runs were killed: the injection missed");
+    assert!(inside_checkpoint >= 1, "no kill landed inside a checkpoint write");
+    for dir in [reference, start] {
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
