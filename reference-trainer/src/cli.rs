@@ -144,15 +144,47 @@ fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> String + '_ {
 }
 
 pub fn resolve_config(args: &TrainArgs) -> CliResult<RunConfig> {
-    let mut c = match &args.config {
-        Some(path) => RunConfig::from_toml(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))?,
+    let base = match &args.config {
+        Some(path) => read_config(path)?,
         None => RunConfig::for_env(args.env.unwrap_or(EnvKind::Navigation)),
     };
+    let config = with_options(args, base);
+    config.validate()?;
+    Ok(config)
+}
+
+fn read_config(path: &Path) -> CliResult<RunConfig> {
+    RunConfig::from_toml(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))
+}
+
+/// `base` with the options given on the command line put over it.
+fn with_options(args: &TrainArgs, mut c: RunConfig) -> RunConfig {
     macro_rules! set {
         ($($field:ident),*) => { $(if let Some(v) = args.$field.clone() { c.$field = v; })* };
     }
     set!(env, strategy, weight_mode, epochs, tasks, episodes, horizon, half_width, seed, checkpoint_every);
-    Ok(c)
+    c
+}
+
+/// A resumed run keeps its configuration: `--config` and every option given
+/// must agree with the checkpoint's, and the refusal names what differs.
+fn check_resume_options(args: &TrainArgs, run: &RunConfig) -> CliResult<()> {
+    let base = match &args.config {
+        Some(path) => read_config(path)?,
+        None => run.clone(),
+    };
+    let asked = with_options(args, base);
+    if &asked == run {
+        return Ok(());
+    }
+    let table = |c: &RunConfig| toml::Table::try_from(c).unwrap_or_default();
+    let (asked, run) = (table(&asked), table(run));
+    let differing: Vec<String> = run
+        .iter()
+        .filter(|(k, v)| asked.get(*k) != Some(v))
+        .map(|(k, v)| format!("{k} ({} against the run's {v})", asked.get(k).map_or_else(String::new, |a| a.to_string())))
+        .collect();
+    Err(format!("--resume keeps the run's configuration, and these differ from it: {}", differing.join(", ")))
 }
 
 /// Writes a file so that a kill or a full disk at any moment leaves either
@@ -256,9 +288,15 @@ impl RunFiles {
     }
 }
 
-/// A run's checkpoint; `eval` and the reports need only its config and θ, so
-/// they read a checkpoint of any engine version.
+/// A run's checkpoint, its config and θ checked; `eval` and the reports need
+/// only those, so they read a checkpoint of any engine version.
 fn load_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
+    let checkpoint = parse_checkpoint(files)?;
+    checkpoint.validate().map_err(|e| format!("{}: {e}", files.checkpoint.display()))?;
+    Ok(checkpoint)
+}
+
+fn parse_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
     let text = fs::read_to_string(&files.checkpoint).map_err(io(&files.checkpoint))?;
     serde_json::from_str(&text).map_err(io(&files.checkpoint))
 }
@@ -268,10 +306,10 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
     let files = RunFiles::new(&args.out);
     let mut state = if args.resume {
         let state = load_checkpoint(&files)?;
-        let requested = resolve_config(&TrainArgs { config: Some(files.config.clone()), ..Default::default() })?;
-        if requested != state.config {
+        if read_config(&files.config)? != state.config {
             return Err("config.toml differs from the checkpoint's config".into());
         }
+        check_resume_options(args, &state.config)?;
         // Rows written after the checkpoint go: those epochs are re-run identically.
         let lengths = state
             .csv_lengths
@@ -317,9 +355,11 @@ pub fn train(args: &TrainArgs) -> CliResult<State> {
 /// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.
 fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
     let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
-    plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve)?;
+    let in_file = |path: &Path, e: String| format!("{}: {e}", path.display());
+    plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve).map_err(|e| in_file(&files.epochs, e))?;
     let space = Space::of(&config.engine_config()).map_err(|e| format!("engine config: {e}"))?;
-    plots::training_samples(&read_csv::<TaskRecord>(&files.training)?, &space, &format!("Training tasks: {title}"), &files.samples)
+    let samples = read_csv::<TaskRecord>(&files.training)?;
+    plots::training_samples(&samples, &space, &format!("Training tasks: {title}"), &files.samples).map_err(|e| in_file(&files.training, e))
 }
 
 /// Redraws a run's training figures.
@@ -335,6 +375,9 @@ pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
     let config = &state.config;
     let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(args.stride.max(1)).collect();
     let seed = args.seed.unwrap_or(config.seed);
+    if args.episodes == Some(0) {
+        return Err("--episodes must be at least 1".into());
+    }
     let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), seed)?;
     write_csv(&files.eval, &records)?;
     match config.env {

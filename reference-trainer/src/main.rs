@@ -6,7 +6,9 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() {
     if let Err(e) = run(Cli::parse()) {
-        eprintln!("rmrl-gts: {e}");
+        // One line, whatever the source: some parsers' messages span several.
+        let line: Vec<&str> = e.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+        eprintln!("rmrl-gts: {}", line.join(" "));
         std::process::exit(1);
     }
 }

@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 
 /// The optimiser's settings; defaults are SPEC §7's.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Hyper {
     pub fast_lr: f64,
     pub gamma: f64,
@@ -34,6 +35,24 @@ impl Default for Hyper {
 }
 
 impl Hyper {
+    /// Checks every setting; the first one out of its range is named.
+    pub fn validate(&self) -> Result<(), String> {
+        let checks: [(&str, bool, &str); 8] = [
+            ("fast_lr", self.fast_lr.is_finite() && self.fast_lr > 0.0, "a finite number > 0"),
+            ("gamma", self.gamma > 0.0 && self.gamma <= 1.0, "in (0, 1]"),
+            ("gae_lambda", (0.0..=1.0).contains(&self.gae_lambda), "in [0, 1]"),
+            ("max_kl", self.max_kl.is_finite() && self.max_kl > 0.0, "a finite number > 0"),
+            ("cg_iters", self.cg_iters >= 1, "at least 1"),
+            ("cg_damping", self.cg_damping.is_finite() && self.cg_damping >= 0.0, "a finite number >= 0"),
+            ("ls_steps", self.ls_steps >= 1, "at least 1"),
+            ("ls_ratio", self.ls_ratio > 0.0 && self.ls_ratio < 1.0, "in (0, 1)"),
+        ];
+        match checks.iter().find(|(_, ok, _)| !ok) {
+            Some((name, _, range)) => Err(format!("hyper.{name} must be {range}")),
+            None => Ok(()),
+        }
+    }
+
     /// Inner-loss HVPs per meta-update: one for the meta-gradient, two per CG iteration.
     fn hvps_per_update(&self) -> usize {
         1 + 2 * self.cg_iters

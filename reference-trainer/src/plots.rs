@@ -34,9 +34,17 @@ macro_rules! render {
     }};
 }
 
-/// The smallest and largest of some values.
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+/// The smallest and largest of some values, which must be finite and at least
+/// one: plotters loops forever on an empty or non-finite axis range.
+fn range(values: impl Iterator<Item = f64>) -> Result<(f64, f64), String> {
+    let mut span: Option<(f64, f64)> = None;
+    for x in values {
+        if !x.is_finite() {
+            return Err(format!("a value to plot is not finite ({x})"));
+        }
+        span = Some(span.map_or((x, x), |(lo, hi)| (lo.min(x), hi.max(x))));
+    }
+    span.ok_or_else(|| "no rows to plot".to_string())
 }
 
 /// Post-adaptation score over the 2D test grid, training box outlined (Fig. 9).
@@ -52,7 +60,7 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
     {
         area.fill(&WHITE).map_err(err)?;
         let (main, bar) = area.split_horizontally(560);
-        let (lo, hi) = range(records.iter().map(|r| r.post));
+        let (lo, hi) = range(records.iter().map(|r| r.post))?;
         let cell = 0.125;
         let mut chart = ChartBuilder::on(&main)
             .caption(title, ("sans-serif", 20))
@@ -134,8 +142,8 @@ where
     area.fill(&WHITE).map_err(err)?;
     let band = c.band.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
     let points = || c.lines.iter().flat_map(|l| l.points.iter().copied()).chain(band.clone());
-    let (x_lo, x_hi) = range(points().map(|(x, _)| x));
-    let (lo, hi) = range(points().map(|(_, y)| y));
+    let (x_lo, x_hi) = range(points().map(|(x, _)| x))?;
+    let (lo, hi) = range(points().map(|(_, y)| y))?;
     let pad = 0.05 * (hi - lo).max(1.0);
     let (y_lo, y_hi) = (lo - pad, hi + pad);
     let mut chart = ChartBuilder::on(&area)
@@ -270,7 +278,7 @@ pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem
         area.fill(&WHITE).map_err(err)?;
         let (main, bar) = area.split_horizontally(780);
         let y_of = |r: &TaskRecord| space.difficulty([r.task_x, r.task_y]);
-        let (lo, hi) = range(records.iter().map(|r| r.post));
+        let (lo, hi) = range(records.iter().map(|r| r.post))?;
         let y_max = records.iter().map(y_of).fold(0.0, f64::max);
         let last = records.iter().map(|r| r.epoch).max().unwrap_or(0) + 1;
         let mut chart = ChartBuilder::on(&main)

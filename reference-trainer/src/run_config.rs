@@ -134,6 +134,27 @@ impl RunConfig {
         merged.try_into().map_err(|e: toml::de::Error| e.to_string())
     }
 
+    /// Checks every field, the engine's config and the hyperparameters
+    /// included; the first failure is named in one line.
+    pub fn validate(&self) -> Result<(), String> {
+        let counts: [(&str, bool); 6] = [
+            ("epochs", self.epochs >= 1),
+            ("tasks", self.tasks >= 1),
+            ("episodes", self.episodes >= 1),
+            ("horizon", self.horizon >= 1),
+            ("checkpoint_every", self.checkpoint_every >= 1),
+            ("every hidden layer's width", self.hidden.iter().all(|&h| h >= 1)),
+        ];
+        if let Some((name, _)) = counts.iter().find(|(_, ok)| !ok) {
+            return Err(format!("{name} must be at least 1"));
+        }
+        if !(self.half_width.is_finite() && self.half_width > 0.0) {
+            return Err("half_width must be a finite number > 0".into());
+        }
+        self.engine_config().validate().map_err(|e| format!("engine config: {e}"))?;
+        self.hyper.validate()
+    }
+
     /// The curriculum engine's configuration for this run.
     pub fn engine_config(&self) -> Config {
         Config {

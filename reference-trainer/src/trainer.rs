@@ -83,8 +83,21 @@ pub fn policy_for(config: &RunConfig) -> Policy {
     Policy::new(config.env.obs_dim(), &config.hidden, config.env.act_dim())
 }
 
+impl Checkpoint {
+    /// The config is valid and θ has exactly the policy's parameter count.
+    pub fn validate(&self) -> Result<(), String> {
+        self.config.validate()?;
+        let expected = policy_for(&self.config).param_count();
+        if self.theta.len() != expected {
+            return Err(format!("theta has {} values, the config's policy {expected}", self.theta.len()));
+        }
+        Ok(())
+    }
+}
+
 impl State {
     pub fn new(config: RunConfig) -> Result<State, String> {
+        config.validate()?;
         config.env.check_available()?;
         let engine = Box::new(Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?);
         let theta = policy_for(&config).init(&mut stream(config.seed, 0, 0, Phase::Init));
@@ -109,6 +122,9 @@ impl State {
             }
             e => format!("checkpoint engine: {e}"),
         })?);
+        if *engine.config() != checkpoint.config.engine_config() {
+            return Err("checkpoint engine: its configuration is not the run's (config.toml)".into());
+        }
         let Checkpoint { config, epoch, theta, .. } = checkpoint;
         Ok(State { config, epoch, theta, engine })
     }

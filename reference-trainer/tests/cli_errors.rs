@@ -1,0 +1,138 @@
+//! Every bad input to the `rmrl-gts` binary gets one clear line on stderr and
+//! exit code 1: no panic (exit 101), no hang (each call has a time limit).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_rmrl-gts");
+const TINY: [&str; 8] = ["--epochs", "2", "--episodes", "2", "--horizon", "10", "--checkpoint-every", "1"];
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rmrl-gts-cli-errors-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the binary with a 120 s limit; returns (exit code, stderr).
+fn rmrl_gts(args: &[&str]) -> (i32, String) {
+    let mut child = Command::new(BIN).args(args).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+    let started = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > Duration::from_secs(120) {
+            child.kill().unwrap();
+            panic!("rmrl-gts {args:?} hung");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Asserts exit code 1 and a single-line message containing `expected`.
+fn refused(args: &[&str], expected: &str) {
+    let (code, stderr) = rmrl_gts(args);
+    assert_eq!(code, 1, "rmrl-gts {args:?}: exit {code}, stderr {stderr}");
+    let message = stderr.trim_end();
+    assert!(message.contains(expected), "rmrl-gts {args:?}: {message:?} lacks {expected:?}");
+    assert_eq!(message.lines().count(), 1, "rmrl-gts {args:?}: more than one line: {message}");
+}
+
+/// A tiny run of `tasks` tasks per epoch.
+fn trained(name: &str, tasks: &str, extra: &[&str]) -> PathBuf {
+    let dir = scratch(name).join("run");
+    let out = dir.to_str().unwrap();
+    let (code, stderr) = rmrl_gts(&[&["train", "--out", out, "--tasks", tasks], &TINY[..], extra].concat());
+    assert_eq!(code, 0, "{stderr}");
+    dir
+}
+
+fn edit_checkpoint(run: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
+    let path = run.join("checkpoint.json");
+    let mut checkpoint: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    edit(&mut checkpoint);
+    std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
+}
+
+#[test]
+fn bad_configs_are_refused_with_their_field_named() {
+    let dir = scratch("configs");
+    let out = dir.join("run");
+    let out = out.to_str().unwrap();
+    refused(&["train", "--out", out, "--horizon", "0"], "horizon must be at least 1");
+    refused(&["train", "--out", out, "--episodes", "0"], "episodes must be at least 1");
+    refused(&["train", "--out", out, "--half-width=-1"], "half_width must be a finite number > 0");
+    for (toml, expected) in [
+        ("hidden = [0]", "every hidden layer's width must be at least 1"),
+        ("[hyper]\ncg_iters = 0", "hyper.cg_iters must be at least 1"),
+        ("[hyper]\nmax_kl = -1.0", "hyper.max_kl must be a finite number > 0"),
+        ("[hyper]\nmax_kl = nan", "hyper.max_kl must be a finite number > 0"),
+        ("[hyper]\ngamma = 2.0", "hyper.gamma must be in (0, 1]"),
+        ("[hyper]\nls_ratio = 0.0", "hyper.ls_ratio must be in (0, 1)"),
+        ("[hyper]\nmax_kll = 0.01", "unknown field `max_kll`"),
+        ("bin_width = 0.0", "engine config: bin width must be finite and > 0"),
+    ] {
+        let file = dir.join("config.toml");
+        std::fs::write(&file, toml).unwrap();
+        refused(&["train", "--out", out, "--config", file.to_str().unwrap()], expected);
+    }
+    assert!(!Path::new(out).join("checkpoint.json").exists(), "a refused config starts no run");
+}
+
+#[test]
+fn resume_refuses_options_that_differ_from_the_run() {
+    let run = trained("resume", "4", &["--stop-after", "1"]);
+    let out = run.to_str().unwrap();
+    refused(&["train", "--resume", "--out", out, "--epochs", "300"], "--resume keeps the run's configuration");
+    refused(&["train", "--resume", "--out", out, "--seed", "9"], "seed (9 against the run's 0)");
+    // The same values as the run's are fine, and so is no option at all.
+    assert_eq!(rmrl_gts(&["train", "--resume", "--out", out, "--epochs", "2", "--tasks", "4"]).0, 0);
+}
+
+#[test]
+fn broken_checkpoints_get_a_message_not_a_panic() {
+    let run = trained("checkpoints", "4", &["--stop-after", "1"]);
+    let out = run.to_str().unwrap();
+    let pristine = std::fs::read_to_string(run.join("checkpoint.json")).unwrap();
+    let restore = || std::fs::write(run.join("checkpoint.json"), &pristine).unwrap();
+
+    edit_checkpoint(&run, |c| c["theta"].as_array_mut().unwrap().truncate(10));
+    refused(&["eval", "--run", out], "theta has 10 values");
+    refused(&["train", "--resume", "--out", out], "theta has 10 values");
+    restore();
+    edit_checkpoint(&run, |c| c["theta"].as_array_mut().unwrap().push(0.5.into()));
+    refused(&["eval", "--run", out], "the config's policy");
+    restore();
+    edit_checkpoint(&run, |c| c["engine"] = serde_json::Value::String(format!("é{}", &c["engine"].as_str().unwrap()[2..])));
+    refused(&["train", "--resume", "--out", out], "the snapshot is not hex");
+    restore();
+    // An engine snapshot of another configuration (8 tasks per epoch against 4).
+    let other = trained("checkpoints-other", "8", &["--stop-after", "1"]);
+    let foreign: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(other.join("checkpoint.json")).unwrap()).unwrap();
+    edit_checkpoint(&run, |c| c["engine"] = foreign["engine"].clone());
+    refused(&["train", "--resume", "--out", out], "its configuration is not the run's");
+    restore();
+}
+
+#[test]
+fn empty_or_non_finite_files_are_refused_without_hanging() {
+    let run = trained("files", "4", &[]);
+    let out = run.to_str().unwrap();
+    refused(&["eval", "--run", out, "--episodes", "0"], "--episodes must be at least 1");
+    // A header-only epochs.csv: plotters would loop forever on its empty range.
+    let epochs = std::fs::read_to_string(run.join("epochs.csv")).unwrap();
+    std::fs::write(run.join("epochs.csv"), epochs.lines().next().unwrap().to_owned() + "\n").unwrap();
+    refused(&["plot", "--run", out], "no rows to plot");
+    std::fs::write(run.join("epochs.csv"), "").unwrap();
+    refused(&["plot", "--run", out], "no rows to plot");
+    // An evaluation with a NaN score, aggregated.
+    assert_eq!(rmrl_gts(&["eval", "--run", out, "--stride", "25", "--episodes", "1"]).0, 0);
+    let eval = std::fs::read_to_string(run.join("eval.csv")).unwrap();
+    let mut lines: Vec<String> = eval.lines().map(String::from).collect();
+    let cells: Vec<&str> = lines[1].split(',').collect();
+    lines[1] = format!("{},{},{},NaN", cells[0], cells[1], cells[2]);
+    std::fs::write(run.join("eval.csv"), lines.join("\n") + "\n").unwrap();
+    let aggregate = run.parent().unwrap().join("aggregate");
+    refused(&["aggregate", "--runs", out, "--out", aggregate.to_str().unwrap()], "not finite");
+}
