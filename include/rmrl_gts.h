@@ -7,6 +7,12 @@
  * must not overlap; hand it between threads with your own synchronisation).
  * Separate engines share nothing and may be used from different threads at
  * once. The library has no global state.
+ *
+ * Numbers: scores of magnitude above 1e100 are refused, bin widths must lie in
+ * [1e-60, 1e60] and the box in [-1e100, 1e100]; inside that envelope every f,
+ * f-bar and p the engine reaches is finite, and every state saves and restores.
+ * A snapshot is checked for corruption (checksum) and for states no sequence
+ * of calls can reach; beyond that it is trusted input.
  */
 
 #ifndef RMRL_GTS_H
@@ -85,9 +91,9 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_INVALID_STRATEGY = 11,
   // weight mode must be paper or weighted_mean
   RMRL_GTS_ERR_INVALID_WEIGHT_MODE = 12,
-  // task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)
+  // task box must lie in [-1e100, 1e100] with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)
   RMRL_GTS_ERR_INVALID_BOX = 13,
-  // bin width must be finite and > 0
+  // bin width must lie in [1e-60, 1e60] and be at least 1e-9 of the box's largest coordinate
   RMRL_GTS_ERR_INVALID_BIN_WIDTH = 14,
   // box / bin width gives more bins per axis than MAX_BINS_PER_AXIS
   RMRL_GTS_ERR_TOO_MANY_BINS = 15,
@@ -125,6 +131,10 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_NO_REGIONS = 31,
   // region must be all, easy, middle or difficult
   RMRL_GTS_ERR_INVALID_REGION = 32,
+  // a score's magnitude is above 1e100
+  RMRL_GTS_ERR_SCORE_OUT_OF_RANGE = 33,
+  // a bin's record count would pass 4294967295
+  RMRL_GTS_ERR_COUNT_OVERFLOW = 34,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

@@ -1,6 +1,6 @@
 //! What a trainer tells the engine once, at construction.
 
-use crate::{Error, MAX_BINS_PER_AXIS, MAX_TASKS};
+use crate::{Error, MAX_BIN_WIDTH, MAX_BINS_PER_AXIS, MAX_COORDINATE, MAX_TASKS, MIN_BIN_WIDTH};
 
 /// The shape of the task space and how difficulty is read from a task (SPEC §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -162,10 +162,14 @@ impl Config {
             SpaceKind::OneSided1D => lo >= 0.0,
             SpaceKind::Symmetric1D | SpaceKind::Symmetric2D => lo == -hi,
         };
-        if !(lo.is_finite() && hi.is_finite() && lo < hi && shaped) {
+        let within = |x: f64| (-MAX_COORDINATE..=MAX_COORDINATE).contains(&x);
+        if !(within(lo) && within(hi) && lo < hi && shaped) {
             return Err(Error::InvalidBox);
         }
-        if !(self.bin_width.is_finite() && self.bin_width > 0.0) {
+        // Bin edges lo + k·w stay distinct to 2⁻⁵²·1e9 ≈ 2e-7 of a bin, so no two
+        // spline knots coincide however far the box sits from 0.
+        let resolvable = self.bin_width >= 1e-9 * lo.abs().max(hi.abs());
+        if !((MIN_BIN_WIDTH..=MAX_BIN_WIDTH).contains(&self.bin_width) && resolvable) {
             return Err(Error::InvalidBinWidth);
         }
         if bins_per_axis(lo, hi, self.bin_width) > MAX_BINS_PER_AXIS {

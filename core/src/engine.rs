@@ -5,7 +5,7 @@ use crate::rng::Pcg32;
 use crate::schedule::{Region, Regions, Schedule};
 use crate::scores::ScoreTable;
 use crate::space::Space;
-use crate::{Config, Error, MAX_TASKS, Point, SpaceKind, Strategy};
+use crate::{Config, Error, MAX_SCORE, MAX_TASKS, Point, SpaceKind, Strategy};
 use heapless::Vec;
 
 /// The curriculum engine. A plain value of fixed size: no heap, no handles.
@@ -107,8 +107,16 @@ impl Engine {
         if !scores.iter().all(|s| s.is_finite()) {
             return Err(Error::NonFiniteScore);
         }
+        if scores.iter().any(|s| s.abs() > MAX_SCORE) {
+            return Err(Error::ScoreOutOfRange);
+        }
         if !tasks.iter().all(|&t| self.space.contains(t)) {
             return Err(Error::TaskOutsideBox);
+        }
+        // Checked before anything is written: each task adds one to its bin's count.
+        let room = u32::MAX - tasks.len() as u32;
+        if tasks.iter().any(|&t| self.table.counts[self.space.bin_of(t)] > room) {
+            return Err(Error::CountOverflow);
         }
         let mode = self.config.weight_mode;
         for (&task, &score) in tasks.iter().zip(scores) {

@@ -34,10 +34,11 @@ errors! {
     InvalidStrategy => c"strategy must be uniform, approach1, approach2 or rmrl_gts",
     /// The weighting mode is not `paper` or `weighted_mean`.
     InvalidWeightMode => c"weight mode must be paper or weighted_mean",
-    /// The box is empty, reversed, not finite, or not of the kind's shape.
-    InvalidBox => c"task box must be finite with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)",
-    /// The bin width is not a finite positive number.
-    InvalidBinWidth => c"bin width must be finite and > 0",
+    /// The box is empty, reversed, outside ±[`crate::MAX_COORDINATE`], or not of the kind's shape.
+    InvalidBox => c"task box must lie in [-1e100, 1e100] with tau_min < tau_max (one-sided: 0 <= tau_min; symmetric: tau_min = -tau_max)",
+    /// The bin width is outside \[[`crate::MIN_BIN_WIDTH`], [`crate::MAX_BIN_WIDTH`]\], or below
+    /// 1e-9 of the box's largest coordinate (its edges would not be resolvable).
+    InvalidBinWidth => c"bin width must lie in [1e-60, 1e60] and be at least 1e-9 of the box's largest coordinate",
     /// The box holds more bins per axis than the compile-time capacity.
     TooManyBins => c"box / bin width gives more bins per axis than MAX_BINS_PER_AXIS",
     /// δ is not in \[0, 1\].
@@ -74,6 +75,10 @@ errors! {
     NoRegions => c"no regions: the strategy restricts none, or epoch 0 is not recorded yet",
     /// The region code is not `all`, `easy`, `middle` or `difficult`.
     InvalidRegion => c"region must be all, easy, middle or difficult",
+    /// A score's magnitude is above [`crate::MAX_SCORE`], the bound that keeps every sum finite.
+    ScoreOutOfRange => c"a score's magnitude is above 1e100",
+    /// A record would take a bin's record count past `u32::MAX`.
+    CountOverflow => c"a bin's record count would pass 4294967295",
 }
 
 impl Error {

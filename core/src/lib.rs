@@ -57,5 +57,18 @@ pub const MAX_BINS_PER_AXIS: usize = 64;
 pub const MAX_BINS: usize = MAX_BINS_PER_AXIS * MAX_BINS_PER_AXIS;
 /// Tasks per epoch the engine can hold.
 pub const MAX_TASKS: usize = 256;
+/// The arithmetic envelope (see [`Engine`]): with scores of magnitude at most
+/// `MAX_SCORE`, bin widths in [`MIN_BIN_WIDTH`, `MAX_BIN_WIDTH`] and the box
+/// within ±`MAX_COORDINATE`, every sum, f, f̄ and p the engine can reach is
+/// finite: |Σ c_i·R| ≤ 2⁶⁴·1e100 ≈ 1.8e119 (at most 2³² records of weight at
+/// most 2³² per bin), and the spline's intermediates grow at most as f/h³
+/// ≤ 1.8e119·1e180 < 1.8e308 for knot spacings h ≥ the bin width.
+pub const MAX_SCORE: f64 = 1e100;
+/// The smallest bin width the engine accepts.
+pub const MIN_BIN_WIDTH: f64 = 1e-60;
+/// The largest bin width the engine accepts.
+pub const MAX_BIN_WIDTH: f64 = 1e60;
+/// The box lies within [−`MAX_COORDINATE`, `MAX_COORDINATE`] on every axis.
+pub const MAX_COORDINATE: f64 = 1e100;
 /// The library's version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -8,7 +8,7 @@ use crate::rng::Pcg32;
 use crate::schedule::Schedule;
 use crate::scores::ScoreTable;
 use crate::space::Space;
-use crate::{Config, Error, MAX_BINS, MAX_TASKS, SpaceKind, Strategy, WeightMode};
+use crate::{Config, Error, MAX_BINS, MAX_SCORE, MAX_TASKS, SpaceKind, Strategy, WeightMode};
 
 const MAGIC: [u8; 8] = *b"RMRLGTS\0";
 /// The snapshot format version this build writes and reads. Version 2 is
@@ -204,7 +204,7 @@ impl Engine {
         let mut table = ScoreTable::new(&space, weight_mode);
         for b in 0..space.bin_count() {
             let (sum, total, count) = (r.f64()?, r.f64()?, r.u32()?);
-            if !(sum.is_finite() && total.is_finite() && total >= 0.0) {
+            if !bin_is_reachable(weight_mode, epoch, sum, total, count) {
                 return Err(Error::BadSnapshot);
             }
             table.weighted_sums[b] = sum;
@@ -215,6 +215,25 @@ impl Engine {
             return Err(Error::BadSnapshot);
         }
         table.rebuild(&space, weight_mode);
+        let n = space.bin_count();
+        if ![&table.f[..n], &table.f_bar[..n], &table.p[..n]].iter().all(|v| v.iter().all(|x| x.is_finite())) {
+            return Err(Error::BadSnapshot);
+        }
         Ok(Engine { config, space, rng, epoch, awaiting_record, schedule, table, tasks })
     }
+}
+
+/// Whether a bin's accumulators are ones that records can produce by the
+/// engine's `epoch`: no weight or sum without a record; each record's weight
+/// c_i at most `epoch` (and at least 1 in the weighted-mean mode); each score
+/// within ±`MAX_SCORE`, so |Σ c_i·R| ≤ MAX_SCORE·Σ c_i (to rounding). A crafted
+/// snapshot outside this is refused, so restored states stay inside the
+/// engine's arithmetic envelope.
+fn bin_is_reachable(mode: WeightMode, epoch: u32, sum: f64, total: f64, count: u32) -> bool {
+    if count == 0 {
+        return sum == 0.0 && total == 0.0;
+    }
+    let least = if mode == WeightMode::WeightedMean { f64::from(count) } else { 0.0 };
+    let most = f64::from(count) * f64::from(epoch);
+    sum.is_finite() && (least..=most).contains(&total) && sum.abs() <= MAX_SCORE * total * (1.0 + 1e-9)
 }

@@ -4,7 +4,8 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rmrl_gts_core::{
-    Config, Engine, Error, MAX_BINS_PER_AXIS, MAX_TASKS, Point, Region, SNAPSHOT_VERSION, SpaceKind, Strategy, WeightMode,
+    Config, Engine, Error, MAX_BIN_WIDTH, MAX_BINS_PER_AXIS, MAX_COORDINATE, MAX_SCORE, MAX_TASKS, MIN_BIN_WIDTH, Point, Region,
+    SNAPSHOT_VERSION, SpaceKind, Strategy, WeightMode,
 };
 
 #[test]
@@ -206,4 +207,104 @@ proptest! {
     fn random_bytes_never_restore_into_an_engine(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
         prop_assert!(Engine::restore(&bytes).is_err());
     }
+}
+
+#[test]
+fn scores_beyond_the_envelope_are_refused_and_change_nothing() {
+    let mut e = engine(Config::paper_velocity());
+    let tasks = e.next_tasks(0).unwrap().to_vec();
+    for bad in [1.0000001e100, -1e101, f64::MAX] {
+        let mut s = vec![-1.0; tasks.len()];
+        s[3] = bad;
+        refused(&mut e, Error::ScoreOutOfRange, |e| e.record(0, &tasks, &s));
+    }
+    let mut s = vec![-1.0; tasks.len()];
+    s[3] = -1e100;
+    e.record(0, &tasks, &s).unwrap();
+}
+
+#[test]
+fn every_state_inside_the_envelope_stays_finite_and_restores() {
+    // The envelope's corners: bin widths 1e-60 and 1e60 (and their boxes), scores of
+    // ±1e100 in every bin, over enough epochs for the epoch weights to count.
+    let corners = [
+        Config { tau_max: 30.0 * MIN_BIN_WIDTH, bin_width: MIN_BIN_WIDTH, ..Config::paper_velocity() },
+        Config { tau_max: 3.0 * MAX_BIN_WIDTH, bin_width: MAX_BIN_WIDTH, ..Config::paper_velocity() },
+        Config { tau_min: -32.0 * MIN_BIN_WIDTH, tau_max: 32.0 * MIN_BIN_WIDTH, bin_width: MIN_BIN_WIDTH, ..Config::paper_navigation(1.0) },
+        Config { tau_min: -32.0 * MAX_BIN_WIDTH, tau_max: 32.0 * MAX_BIN_WIDTH, bin_width: MAX_BIN_WIDTH, ..Config::paper_navigation(1.0) },
+        // A box as far from 0 as its bins allow (width 1e-9 of its largest coordinate).
+        Config { tau_min: 9e7, tau_max: 9e7 + 3.0, ..Config::paper_velocity() },
+    ];
+    for config in corners {
+        assert_eq!(config.validate(), Ok(()), "{config:?}");
+        for mode in [WeightMode::Paper, WeightMode::WeightedMean] {
+            let mut e = engine(Config { weight_mode: mode, ..config });
+            for epoch in 0..40 {
+                let tasks = e.next_tasks(epoch).unwrap().to_vec();
+                let scores: Vec<f64> =
+                    (0..tasks.len()).map(|i| if (i + epoch as usize).is_multiple_of(3) { MAX_SCORE } else { -MAX_SCORE }).collect();
+                e.record(epoch, &tasks, &scores).unwrap();
+                let mut p = vec![0.0; e.space().bin_count()];
+                e.probabilities(None, &mut p).unwrap();
+                assert!(e.f().iter().chain(e.f_bar()).chain(&p).all(|x| x.is_finite()), "{config:?} {mode:?} epoch {epoch}");
+            }
+            assert_eq!(Engine::restore(&snapshot(&e)).unwrap(), e);
+        }
+    }
+    let outside = Config { bin_width: MIN_BIN_WIDTH / 2.0, tau_max: 1e-60, ..Config::paper_velocity() };
+    assert_eq!(outside.validate(), Err(Error::InvalidBinWidth));
+    assert_eq!(Config { tau_max: 2.0 * MAX_COORDINATE, bin_width: 1e60, ..Config::paper_velocity() }.validate(), Err(Error::InvalidBox));
+    // Bins of 1e70 at 1e80: their edges would be resolved to only 1e64 / 1e70 of a bin.
+    let far = Config { tau_min: 1e80, tau_max: 1e80 + 3e71, bin_width: 1e70, ..Config::paper_velocity() };
+    assert_eq!(far.validate(), Err(Error::InvalidBinWidth));
+    assert_eq!(Config { tau_min: 1e9, tau_max: 1e9 + 3.0, ..Config::paper_velocity() }.validate(), Err(Error::InvalidBinWidth));
+}
+
+/// FNV-1a, the snapshot's checksum, to seal crafted snapshots.
+fn seal(bytes: &mut [u8]) {
+    let body = bytes.len() - 8;
+    let sum = bytes[..body].iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    bytes[body..].copy_from_slice(&sum.to_le_bytes());
+}
+
+/// A snapshot of `e` with bin `b`'s accumulators replaced, checksum sealed.
+fn crafted(e: &Engine, b: usize, sum: f64, total: f64, count: u32) -> Vec<u8> {
+    let mut bytes = snapshot(e);
+    let bins = e.space().bin_count();
+    let bin_at = bytes.len() - 8 - bins * 20 + b * 20;
+    bytes[bin_at..bin_at + 8].copy_from_slice(&sum.to_le_bytes());
+    bytes[bin_at + 8..bin_at + 16].copy_from_slice(&total.to_le_bytes());
+    bytes[bin_at + 16..bin_at + 20].copy_from_slice(&count.to_le_bytes());
+    seal(&mut bytes);
+    bytes
+}
+
+#[test]
+fn crafted_snapshots_outside_reachable_states_are_refused() {
+    let mut e = engine(Config { weight_mode: WeightMode::WeightedMean, ..Config::paper_velocity() });
+    run(&mut e, 5, synthetic_score);
+    assert_eq!(Engine::restore(&crafted(&e, 3, -12.0, 4.0, 1)).map(|_| ()), Ok(()), "a reachable bin is accepted");
+    for (sum, total, count, why) in [
+        (f64::MAX, 5.0, u32::MAX, "sums of DBL_MAX"),
+        (-1.0, 0.0, 0, "a sum without a record"),
+        (0.0, 3.0, 0, "a weight without a record"),
+        (-1.0, 0.5, 1, "weighted mean: a record's weight below 1"),
+        (-1.0, 6.0, 1, "a record's weight above the epoch"),
+        (2e101, 2.0, 1, "a score beyond the envelope"),
+    ] {
+        assert_eq!(Engine::restore(&crafted(&e, 3, sum, total, count)).err(), Some(Error::BadSnapshot), "{why}");
+    }
+}
+
+#[test]
+fn a_record_that_would_wrap_a_count_is_refused_before_anything_changes() {
+    // Paper weighting: epoch-0 records weigh 0, so any count with zero sums is reachable.
+    let mut e = engine(Config::paper_velocity());
+    run(&mut e, 1, synthetic_score);
+    let mut e = Engine::restore(&crafted(&e, 7, 0.0, 0.0, u32::MAX - 1)).unwrap();
+    let tasks = e.next_tasks(1).unwrap().to_vec();
+    let mut at_bin_7 = tasks.clone();
+    at_bin_7[0] = e.space().centre(7);
+    at_bin_7[1] = e.space().centre(7);
+    refused(&mut e, Error::CountOverflow, |e| e.record(1, &at_bin_7, &vec![-1.0; tasks.len()]));
 }
