@@ -51,7 +51,7 @@ enum Call {
 fn any_call() -> impl Strategy<Value = Call> {
     prop_oneof![
         (-2i8..3, 0usize..20, any::<bool>()).prop_map(|(epoch_offset, capacity, null_out)| Call::Next { epoch_offset, capacity, null_out }),
-        (-2i8..3, 0usize..300, 0u8..6, any::<bool>(), any::<bool>()).prop_map(|(epoch_offset, count, poison, null_scores, misalign)| {
+        (-2i8..3, 0usize..300, 0u8..9, any::<bool>(), any::<bool>()).prop_map(|(epoch_offset, count, poison, null_scores, misalign)| {
             Call::Record { epoch_offset, count, poison, null_scores, misalign }
         }),
         (0u8..5, -1i32..5, 0usize..5000).prop_map(|(which, region, capacity)| Call::Query { which, region, capacity }),
@@ -86,6 +86,10 @@ fn perform(e: *mut RmrlGtsEngine, dim: usize, call: &Call, last_tasks: &mut Vec<
                     1 if n > 0 => scores[n / 2] = f64::NAN,
                     2 if n > 0 => tasks[0] = 99.0,
                     3 if n > 0 => tasks[0] = f64::NEG_INFINITY,
+                    // The envelope's edge is accepted, beyond it refused: the state stays finite.
+                    4 if n > 0 => scores.iter_mut().for_each(|s| *s = 1e100),
+                    5 if n > 0 => scores[0] = -1.0000001e100,
+                    6 if n > 0 => scores[0] = f64::MAX,
                     _ => {}
                 }
                 let tasks_ptr = if misalign { (tasks.as_ptr() as *const u8).add(1) as *const f64 } else { tasks.as_ptr() };
@@ -140,6 +144,15 @@ proptest! {
             if !changes_allowed {
                 prop_assert_eq!(snapshot(e), before, "{:?} returned {:?} and changed the state", call, status);
             }
+            // Every state a call sequence reaches is finite, and saves and restores.
+            let (mut f, mut n) = (vec![0.0; 4096], 0usize);
+            prop_assert_eq!(unsafe { rmrl_gts_f_bar(e, f.as_mut_ptr(), f.len(), &mut n) }, RMRL_GTS_OK);
+            prop_assert!(f[..n].iter().all(|x| x.is_finite()), "{:?} left a non-finite f-bar", call);
+            let bytes = snapshot(e);
+            let mut copy = null_mut();
+            prop_assert_eq!(unsafe { rmrl_gts_new(&c, &mut copy) }, RMRL_GTS_OK);
+            prop_assert_eq!(unsafe { rmrl_gts_restore(copy, bytes.as_ptr(), bytes.len()) }, RMRL_GTS_OK, "{:?}", call);
+            unsafe { rmrl_gts_free(copy) };
         }
         unsafe { rmrl_gts_free(e) };
     }
