@@ -8,6 +8,10 @@
  * Separate engines share nothing and may be used from different threads at
  * once. The library has no global state.
  *
+ * Stack: every entry point runs within 32 KiB of stack (a whole engine life
+ * is tested on a thread whose stack is 32 KiB, optimised and unoptimised).
+ * Engines are built and restored in place, never as a stack temporary.
+ *
  * Numbers: scores of magnitude above 1e100 are refused, bin widths must lie in
  * [1e-60, 1e60] and the box in [-1e100, 1e100]; inside that envelope every f,
  * f-bar and p the engine reaches is finite, and every state saves and restores.

@@ -17,6 +17,8 @@ RUSTDOCFLAGS=-Dwarnings cargo doc --locked --workspace --no-deps --features rmrl
 # The default build (the main job's: 2D navigation, no MuJoCo) must keep compiling.
 cargo check --locked -p rmrl-gts-trainer --all-targets
 cargo test --locked --features rmrl-gts-trainer/mujoco
+# The 32 KiB stack bound holds unoptimised too (cargo test builds with opt-level 2).
+cargo test --locked -p rmrl-gts-ffi --test stack --profile dev
 bash scripts/check-nostd.sh
 bash tests/run-abi.sh
 echo "all tests passed"

@@ -28,18 +28,43 @@ pub struct Engine {
 impl Engine {
     /// A fresh engine, ready for `next_tasks(0)`.
     pub fn new(config: Config) -> Result<Self, Error> {
+        let mut engine = Engine::PLACEHOLDER;
+        engine.reset(config)?;
+        Ok(engine)
+    }
+
+    /// A valid engine that others are made from in place: the paper's velocity
+    /// setting, seed 0, before epoch 0, except that f̄ and p are not yet filled
+    /// ([`Engine::reset`] and [`Engine::restore_in_place`] overwrite all of it).
+    /// A `const`, so that a binding can copy it into memory of its own (a
+    /// static into caller memory or a fresh allocation) with no engine-sized
+    /// value on the stack; the engine holds no resources, so a bitwise copy is a
+    /// valid engine.
+    pub const PLACEHOLDER: Engine = Engine {
+        config: Config::paper_velocity(),
+        space: Space { kind: SpaceKind::OneSided1D, lo: 0.0, hi: 3.0, width: 0.1, per_axis: 30 },
+        rng: Pcg32::from_seed_u64(0),
+        epoch: 0,
+        awaiting_record: false,
+        schedule: None,
+        table: ScoreTable::EMPTY,
+        tasks: Vec::new(),
+    };
+
+    /// Makes this engine a fresh one of `config`, in place: no engine-sized
+    /// temporary, so it fits a small stack. A refused config changes nothing.
+    pub fn reset(&mut self, config: Config) -> Result<(), Error> {
         config.validate()?;
         let space = Space::new(&config);
-        Ok(Engine {
-            config,
-            space,
-            rng: Pcg32::from_seed_u64(config.seed),
-            epoch: 0,
-            awaiting_record: false,
-            schedule: None,
-            table: ScoreTable::new(&space, config.weight_mode),
-            tasks: Vec::new(),
-        })
+        self.config = config;
+        self.space = space;
+        self.rng = Pcg32::from_seed_u64(config.seed);
+        self.epoch = 0;
+        self.awaiting_record = false;
+        self.schedule = None;
+        self.table.reset(&space, config.weight_mode);
+        self.tasks.clear();
+        Ok(())
     }
 
     /// The configuration the engine was built with.
@@ -172,7 +197,8 @@ impl Engine {
         let n = self.space.bin_count();
         let out = out.get_mut(..n).ok_or(Error::BufferTooSmall)?;
         let part = region.map_or(Part::Whole, Part::Region);
-        let cover = Cover::new(&self.space, Shape::of(&self.space, self.region_bounds(), part), &self.table.p);
+        let mut cover = Cover::EMPTY;
+        cover.lay(&self.space, Shape::of(&self.space, self.region_bounds(), part), &self.table.p);
         let (weighting, total) = cover.masses.resolve(Weighting::Priority);
         out.fill(0.0);
         if total > 0.0 {
@@ -197,14 +223,14 @@ impl Engine {
         }
         let regions = self.region_bounds();
         let parts = self.parts();
-        let mut covers: Vec<Cover, MAX_PARTS> = Vec::new();
-        for &part in parts {
-            let pushed = covers.push(Cover::new(&self.space, Shape::of(&self.space, regions, part), &self.table.p));
-            debug_assert!(pushed.is_ok(), "parts() returns at most MAX_PARTS parts");
+        let mut all_covers = [Cover::EMPTY; MAX_PARTS];
+        for (cover, &part) in all_covers.iter_mut().zip(parts) {
+            cover.lay(&self.space, Shape::of(&self.space, regions, part), &self.table.p);
         }
+        let covers = &all_covers[..parts.len()];
         let mut pools = [Pool { part: 0, weighting: Weighting::Area }; MAX_TASKS];
         let pools = &mut pools[..n];
-        self.assign_pools(&covers, pools);
+        self.assign_pools(covers, pools);
         // One sort of keys groups each pool's draws in increasing order, so a single
         // sweep per pool places all of them.
         let mut keys: Vec<DrawKey, MAX_TASKS> = Vec::new();

@@ -163,18 +163,33 @@ struct AxisCover {
 }
 
 impl Cover {
+    /// A cover of nothing, to be laid over a shape.
+    pub(crate) const EMPTY: Cover = Cover {
+        masses: Masses { area: 0.0, priority: 0.0 },
+        shape: Shape { outer: (0.0, 0.0), inner: (0.0, 0.0) },
+        two_d: false,
+        nx: 0,
+        axis: [AxisCover { outer_len: 0.0, inner_len: 0.0, outer_frac: 0.0, inner_frac: 0.0 }; MAX_BINS_PER_AXIS],
+        first: 0,
+        end: 0,
+    };
+
     /// The cover of `shape`, with its masses under `p`.
+    #[cfg(test)]
     pub(crate) fn new(space: &Space, shape: Shape, p: &[f64]) -> Self {
+        let mut cover = Cover::EMPTY;
+        cover.lay(space, shape, p);
+        cover
+    }
+
+    /// Lays this cover, fresh from [`Cover::EMPTY`], over `shape`, in place
+    /// (covers are 2 KB: they are not moved around), with its masses under `p`.
+    /// Only the axis bins that meet the shape are written; the rest stay empty.
+    pub(crate) fn lay(&mut self, space: &Space, shape: Shape, p: &[f64]) {
         let (nx, _) = space.shape();
-        let mut cover = Cover {
-            masses: Masses { area: 0.0, priority: 0.0 },
-            shape,
-            two_d: space.dim() == 2,
-            nx,
-            axis: [AxisCover::default(); MAX_BINS_PER_AXIS],
-            first: nx,
-            end: 0,
-        };
+        debug_assert!(self.end == 0 && self.axis.iter().all(|a| a.outer_len == 0.0), "lay needs an empty cover");
+        (self.shape, self.two_d, self.nx, self.first, self.end) = (shape, space.dim() == 2, nx, nx, 0);
+        let cover = self;
         // Bins before the one holding the outer start, less one for its edge rule,
         // end before the interval and are never read: start the scan there.
         let start = space.axis_bin(shape.outer.0.max(space.lo)).saturating_sub(1);
@@ -194,7 +209,6 @@ impl Cover {
             cover.end = k + 1;
         }
         cover.masses = cover.sum_masses(p);
-        cover
     }
 
     /// |b ∩ pool| for bin (ix, iy). Rounding is monotone and inner ⊂ outer, so

@@ -19,17 +19,45 @@ pub(crate) struct ScoreTable {
 }
 
 impl ScoreTable {
+    /// A table with no records (the engine resets its own in place).
+    #[cfg(test)]
     pub(crate) fn new(space: &Space, mode: WeightMode) -> Self {
-        let mut table = ScoreTable {
-            weighted_sums: [0.0; MAX_BINS],
-            weight_totals: [0.0; MAX_BINS],
-            counts: [0; MAX_BINS],
-            f: [0.0; MAX_BINS],
-            f_bar: [0.0; MAX_BINS],
-            p: [0.0; MAX_BINS],
-        };
+        let mut table = ScoreTable::EMPTY;
         table.rebuild(space, mode);
         table
+    }
+
+    /// No records and nothing derived yet (p is filled by the first rebuild).
+    pub(crate) const EMPTY: ScoreTable = ScoreTable {
+        weighted_sums: [0.0; MAX_BINS],
+        weight_totals: [0.0; MAX_BINS],
+        counts: [0; MAX_BINS],
+        f: [0.0; MAX_BINS],
+        f_bar: [0.0; MAX_BINS],
+        p: [0.0; MAX_BINS],
+    };
+
+    /// The accumulators of every bin from `bins` (sum, weight, count), in
+    /// place, then f, f̄ and p rebuilt. Bins past the space are zeroed.
+    pub(crate) fn load(&mut self, space: &Space, mode: WeightMode, bins: impl Iterator<Item = (f64, f64, u32)>) {
+        self.reset_accumulators();
+        for (b, (sum, total, count)) in bins.enumerate() {
+            (self.weighted_sums[b], self.weight_totals[b], self.counts[b]) = (sum, total, count);
+        }
+        self.rebuild(space, mode);
+    }
+
+    fn reset_accumulators(&mut self) {
+        for values in [&mut self.weighted_sums, &mut self.weight_totals, &mut self.f, &mut self.f_bar, &mut self.p] {
+            values.fill(0.0);
+        }
+        self.counts.fill(0);
+    }
+
+    /// Back to no records, in place (no table-sized temporary).
+    pub(crate) fn reset(&mut self, space: &Space, mode: WeightMode) {
+        self.reset_accumulators();
+        self.rebuild(space, mode);
     }
 
     /// Adds one record of `score` made at `epoch` to bin `b`.

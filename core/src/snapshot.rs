@@ -6,7 +6,6 @@
 use crate::engine::Engine;
 use crate::rng::Pcg32;
 use crate::schedule::Schedule;
-use crate::scores::ScoreTable;
 use crate::space::Space;
 use crate::{Config, Error, MAX_BINS, MAX_SCORE, MAX_TASKS, SpaceKind, Strategy, WeightMode};
 
@@ -140,6 +139,55 @@ impl Engine {
     /// Rebuilds an engine from a snapshot written by [`Engine::save`].
     /// Everything is checked before anything is built.
     pub fn restore(bytes: &[u8]) -> Result<Engine, Error> {
+        let mut engine = Engine::PLACEHOLDER;
+        engine.restore_in_place(bytes)?;
+        Ok(engine)
+    }
+
+    /// Replaces this engine's whole state by a snapshot's, in place: the
+    /// snapshot is checked whole first, so a refused one changes nothing, and
+    /// no engine-sized temporary is made, so it fits a small stack.
+    pub fn restore_in_place(&mut self, bytes: &[u8]) -> Result<(), Error> {
+        let checked = Checked::read(bytes)?;
+        // From here on nothing can fail.
+        let Checked { config, rng, epoch, awaiting_record, schedule, tasks, bins } = checked;
+        let space = Space::new(&config);
+        (self.config, self.space, self.rng, self.epoch) = (config, space, rng, epoch);
+        (self.awaiting_record, self.schedule) = (awaiting_record, schedule);
+        self.tasks.clear();
+        for t in tasks.chunks_exact(TASK_LEN) {
+            let pushed = self.tasks.push([f64_at(t, 0), f64_at(t, 8)]);
+            debug_assert!(pushed.is_ok(), "checked: at most N tasks");
+        }
+        self.table.load(&space, config.weight_mode, bins.chunks_exact(BIN_LEN).map(|b| (f64_at(b, 0), f64_at(b, 8), u32_at(b, 16))));
+        // The envelope (lib.rs) keeps every reachable state finite; the checks above admit no other.
+        debug_assert!(self.f().iter().chain(self.f_bar()).all(|x| x.is_finite()));
+        Ok(())
+    }
+}
+
+fn f64_at(bytes: &[u8], at: usize) -> f64 {
+    f64::from_bits(u64::from_le_bytes(core::array::from_fn(|i| bytes[at + i])))
+}
+
+fn u32_at(bytes: &[u8], at: usize) -> u32 {
+    u32::from_le_bytes(core::array::from_fn(|i| bytes[at + i]))
+}
+
+/// A snapshot read and checked whole: its scalars, and its task and bin
+/// records still as bytes (every one of them already checked).
+struct Checked<'a> {
+    config: Config,
+    rng: Pcg32,
+    epoch: u32,
+    awaiting_record: bool,
+    schedule: Option<Schedule>,
+    tasks: &'a [u8],
+    bins: &'a [u8],
+}
+
+impl<'a> Checked<'a> {
+    fn read(bytes: &'a [u8]) -> Result<Self, Error> {
         let mut r = Reader { buf: bytes, at: 0 };
         if r.take::<8>()? != MAGIC {
             return Err(Error::BadSnapshot);
@@ -191,35 +239,27 @@ impl Engine {
         if task_count > config.tasks_per_epoch as usize {
             return Err(Error::BadSnapshot);
         }
-        let mut tasks = heapless::Vec::new();
+        let tasks_at = r.at;
         for _ in 0..task_count {
-            let t = [r.f64()?, r.f64()?];
-            if !space.contains(t) || tasks.push(t).is_err() {
+            if !space.contains([r.f64()?, r.f64()?]) {
                 return Err(Error::BadSnapshot);
             }
         }
+        let tasks = &bytes[tasks_at..r.at];
         if r.u32()? as usize != space.bin_count() {
             return Err(Error::BadSnapshot);
         }
-        let mut table = ScoreTable::new(&space, weight_mode);
-        for b in 0..space.bin_count() {
-            let (sum, total, count) = (r.f64()?, r.f64()?, r.u32()?);
-            if !bin_is_reachable(weight_mode, epoch, sum, total, count) {
+        let bins_at = r.at;
+        for _ in 0..space.bin_count() {
+            if !bin_is_reachable(weight_mode, epoch, r.f64()?, r.f64()?, r.u32()?) {
                 return Err(Error::BadSnapshot);
             }
-            table.weighted_sums[b] = sum;
-            table.weight_totals[b] = total;
-            table.counts[b] = count;
         }
+        let bins = &bytes[bins_at..r.at];
         if r.at != body {
             return Err(Error::BadSnapshot);
         }
-        table.rebuild(&space, weight_mode);
-        let n = space.bin_count();
-        if ![&table.f[..n], &table.f_bar[..n], &table.p[..n]].iter().all(|v| v.iter().all(|x| x.is_finite())) {
-            return Err(Error::BadSnapshot);
-        }
-        Ok(Engine { config, space, rng, epoch, awaiting_record, schedule, table, tasks })
+        Ok(Checked { config, rng, epoch, awaiting_record, schedule, tasks, bins })
     }
 }
 

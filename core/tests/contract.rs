@@ -308,3 +308,29 @@ fn a_record_that_would_wrap_a_count_is_refused_before_anything_changes() {
     at_bin_7[1] = e.space().centre(7);
     refused(&mut e, Error::CountOverflow, |e| e.record(1, &at_bin_7, &vec![-1.0; tasks.len()]));
 }
+
+#[test]
+fn engines_are_made_and_restored_in_place() {
+    // reset makes any engine the fresh one of a config, whatever it held.
+    let config = Config { seed: 5, ..Config::paper_navigation(1.0) };
+    let mut e = engine(Config::paper_velocity());
+    run(&mut e, 3, synthetic_score);
+    e.reset(config).unwrap();
+    assert_eq!(e, engine(config));
+    let mut from_placeholder = Engine::PLACEHOLDER;
+    from_placeholder.reset(config).unwrap();
+    assert_eq!(from_placeholder, e);
+    refused(&mut e, Error::InvalidDelta, |e| e.reset(Config { delta: 2.0, ..config }));
+    // restore_in_place gives what restore gives; a refused snapshot changes nothing.
+    let mut source = engine(Config::paper_velocity());
+    run(&mut source, 4, synthetic_score);
+    let bytes = snapshot(&source);
+    e.restore_in_place(&bytes).unwrap();
+    assert_eq!(e, source);
+    let mut other = engine(config);
+    run(&mut other, 2, synthetic_score);
+    let mut corrupt = bytes.clone();
+    corrupt[40] ^= 1;
+    refused(&mut other, Error::BadSnapshot, |e| e.restore_in_place(&corrupt));
+    refused(&mut other, Error::BadSnapshot, |e| e.restore_in_place(&crafted(&source, 2, -1.0, 0.0, 0)));
+}

@@ -234,6 +234,29 @@ pub struct RmrlGtsEngine {
     heap: bool,
 }
 
+/// What every engine is built from in place: copied into its memory, then
+/// reset to its config. No entry point makes an engine-sized value on the stack.
+static PLACEHOLDER: RmrlGtsEngine = RmrlGtsEngine { engine: Engine::PLACEHOLDER, heap: false };
+// A bitwise copy of the placeholder is a valid engine because an engine owns
+// nothing: its only drop glue is heapless's Vec of tasks, which drops tasks,
+// and a task owns nothing either.
+const _: () = assert!(!core::mem::needs_drop::<rmrl_gts_core::Point>());
+
+/// Builds an engine of `config` (already validated) in `slot`.
+///
+/// # Safety
+/// `slot` must be non-NULL, aligned and valid for a write of `RmrlGtsEngine`.
+unsafe fn build_in(slot: *mut RmrlGtsEngine, config: Config, heap: bool) -> Outcome {
+    // SAFETY: `slot` is writable (the contract) and cannot overlap the static; the
+    // copy is a valid engine that owns nothing (see PLACEHOLDER).
+    let engine = unsafe {
+        core::ptr::copy_nonoverlapping(&PLACEHOLDER, slot, 1);
+        &mut *slot
+    };
+    engine.heap = heap;
+    Ok(engine.engine.reset(config)?)
+}
+
 type Outcome = Result<(), RmrlGtsStatus>;
 
 /// Runs `body` behind the panic guard and turns its outcome into a status.
@@ -405,11 +428,10 @@ pub unsafe extern "C" fn rmrl_gts_init(
         if size < size_of::<RmrlGtsEngine>() {
             return Err(Error::BufferTooSmall.into());
         }
-        let engine = RmrlGtsEngine { engine: Engine::new(config)?, heap: false };
         // SAFETY: `slot` is non-NULL and aligned (checked) and holds `size` ≥ size_of::<RmrlGtsEngine>()
         // writable bytes by the caller's contract; `out` is NULL or writable, and `put` checks it.
         unsafe {
-            slot.write(engine);
+            build_in(slot, config, false)?;
             put(out, slot)
         }
     })
@@ -425,7 +447,13 @@ pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *m
         // SAFETY: `config` is NULL or readable (this function's contract).
         let config = unsafe { read_config(config) }?;
         checked_mut(out)?;
-        let engine = Box::new(RmrlGtsEngine { engine: Engine::new(config)?, heap: true });
+        let mut memory = Box::<RmrlGtsEngine>::new_uninit();
+        // SAFETY: a fresh allocation of the right size and alignment; `build_in` leaves a valid
+        // engine in it (validated config: its reset cannot fail, and the placeholder is valid).
+        let engine = unsafe {
+            build_in(memory.as_mut_ptr(), config, true)?;
+            memory.assume_init()
+        };
         // SAFETY: `out` is non-NULL and aligned (checked) and writable by the caller's contract.
         unsafe { put(out, Box::into_raw(engine)) }
     })
@@ -733,8 +761,7 @@ pub unsafe extern "C" fn rmrl_gts_restore(engine: *mut RmrlGtsEngine, buffer: *c
         // SAFETY: `engine` is NULL or a live engine used by no one else during the call;
         // `buffer` NULL or readable for `len` bytes (this function's contract).
         let (e, bytes) = unsafe { (engine_mut(engine)?, input(buffer, len)?) };
-        *e = Engine::restore(bytes)?;
-        Ok(())
+        Ok(e.restore_in_place(bytes)?)
     })
 }
 
