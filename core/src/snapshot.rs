@@ -205,7 +205,11 @@ impl<'a> Checked<'a> {
         let kind = SpaceKind::from_code(i32::from(r.u8()?)).map_err(bad)?;
         let strategy = Strategy::from_code(i32::from(r.u8()?)).map_err(bad)?;
         let weight_mode = WeightMode::from_code(i32::from(r.u8()?)).map_err(bad)?;
-        r.u8()?;
+        // Unused bytes must be as `save` writes them, so that a snapshot is canonical:
+        // one that restores saves back to the same bytes.
+        if r.u8()? != 0 {
+            return Err(Error::BadSnapshot);
+        }
         let config = Config {
             kind,
             strategy,
@@ -229,9 +233,12 @@ impl<'a> Checked<'a> {
         let (tau_mean, expansions) = (r.f64()?, r.u32()?);
         let (d_min, d_max) = space.difficulty_range();
         let schedule_expected = strategy.restricts_regions() && epoch >= 1;
-        if has_schedule != schedule_expected
-            || (has_schedule && !(d_min <= tau_mean && tau_mean <= d_max && expansions <= config.n_interval))
-        {
+        let schedule_valid = if has_schedule {
+            d_min <= tau_mean && tau_mean <= d_max && expansions <= config.n_interval
+        } else {
+            tau_mean.to_bits() == 0 && expansions == 0
+        };
+        if has_schedule != schedule_expected || !schedule_valid {
             return Err(Error::BadSnapshot);
         }
         let schedule = has_schedule.then_some(Schedule { tau_mean, expansions });
@@ -241,7 +248,8 @@ impl<'a> Checked<'a> {
         }
         let tasks_at = r.at;
         for _ in 0..task_count {
-            if !space.contains([r.f64()?, r.f64()?]) {
+            let task = [r.f64()?, r.f64()?];
+            if !space.contains(task) || (space.dim() == 1 && task[1].to_bits() != 0) {
                 return Err(Error::BadSnapshot);
             }
         }

@@ -334,3 +334,63 @@ fn engines_are_made_and_restored_in_place() {
     refused(&mut other, Error::BadSnapshot, |e| e.restore_in_place(&corrupt));
     refused(&mut other, Error::BadSnapshot, |e| e.restore_in_place(&crafted(&source, 2, -1.0, 0.0, 0)));
 }
+
+#[test]
+fn resealed_mutations_of_snapshots_are_refused_or_restore_to_working_engines() {
+    // A deterministic mutation fuzzer of restore: snapshots of engines in every space and
+    // strategy, mid-epoch and between epochs, get random byte and field mutations and a
+    // fresh checksum, so they reach the checks past it. Each must be refused, or restore
+    // to an engine that is finite, saves to the same bytes, and runs on.
+    let mut rng = rmrl_gts_core::Pcg32::from_seed_u64(77);
+    let mut sources = Vec::new();
+    for (i, base) in [
+        Config::paper_velocity(),
+        Config { kind: SpaceKind::Symmetric1D, tau_min: -3.0, ..Config::paper_velocity() },
+        Config::paper_navigation(1.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for strategy in [Strategy::Uniform, Strategy::Approach1, Strategy::Approach2, Strategy::RmrlGts] {
+            let mut e = engine(Config { strategy, weight_mode: WeightMode::from_code((i % 2) as i32).unwrap(), ..base });
+            run(&mut e, 3, synthetic_score);
+            sources.push(snapshot(&e));
+            e.next_tasks(3).unwrap();
+            sources.push(snapshot(&e));
+        }
+    }
+    let (mut accepted, mut refused_count) = (0, 0);
+    for round in 0..20_000 {
+        let mut bytes = sources[round % sources.len()].clone();
+        let body = bytes.len() - 8;
+        let at = 12 + (rng.next_unit() * (body - 12) as f64) as usize;
+        match round % 4 {
+            0 => bytes[at] ^= 1 << (rng.next_unit() * 8.0) as u32,
+            1 => bytes[at] = (rng.next_unit() * 256.0) as u8,
+            // A whole aligned-looking field: a count, a float, a flag.
+            2 => bytes[at..(at + 4).min(body)].copy_from_slice(&u32::MAX.to_le_bytes()[..(at + 4).min(body) - at]),
+            _ => bytes[at..(at + 8).min(body)].copy_from_slice(&f64::MAX.to_le_bytes()[..(at + 8).min(body) - at]),
+        }
+        seal(&mut bytes);
+        match Engine::restore(&bytes) {
+            Err(_) => refused_count += 1,
+            Ok(mut e) => {
+                accepted += 1;
+                assert_eq!(snapshot(&e), bytes, "round {round}: a restored state saves to other bytes");
+                assert!(e.f().iter().chain(e.f_bar()).all(|x| x.is_finite()), "round {round}");
+                if !e.awaiting_record() {
+                    let epoch = e.epoch();
+                    let tasks = e.next_tasks(epoch).unwrap().to_vec();
+                    assert!(tasks.iter().all(|&t| e.space().contains(t)), "round {round}");
+                    // A restored count at the edge makes this record refuse, as it must.
+                    match e.record(epoch, &tasks, &vec![-1.0; tasks.len()]) {
+                        Ok(()) | Err(Error::CountOverflow) => {}
+                        Err(other) => panic!("round {round}: {other:?}"),
+                    }
+                }
+            }
+        }
+    }
+    // Both outcomes occur: the mutations reach past the checksum and are not all fatal.
+    assert!(accepted > 1000 && refused_count > 1000, "{accepted} accepted, {refused_count} refused");
+}
