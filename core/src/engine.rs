@@ -33,13 +33,11 @@ impl Engine {
         Ok(engine)
     }
 
-    /// A valid engine that others are made from in place: the paper's velocity
-    /// setting, seed 0, before epoch 0, except that f̄ and p are not yet filled
-    /// ([`Engine::reset`] and [`Engine::restore_in_place`] overwrite all of it).
-    /// A `const`, so that a binding can copy it into memory of its own (a
-    /// static into caller memory or a fresh allocation) with no engine-sized
-    /// value on the stack; the engine holds no resources, so a bitwise copy is a
-    /// valid engine.
+    /// `Engine::new(Config::paper_velocity())` as a constant: what engines are
+    /// made from in place ([`Engine::reset`], [`Engine::restore_in_place`]). A
+    /// binding can copy it into memory of its own (from a static into caller
+    /// memory or a fresh allocation) with no engine-sized value on the stack;
+    /// the engine holds no resources, so a bitwise copy is a valid engine.
     pub const PLACEHOLDER: Engine = Engine {
         config: Config::paper_velocity(),
         space: Space { kind: SpaceKind::OneSided1D, lo: 0.0, hi: 3.0, width: 0.1, per_axis: 30 },
@@ -47,7 +45,7 @@ impl Engine {
         epoch: 0,
         awaiting_record: false,
         schedule: None,
-        table: ScoreTable::EMPTY,
+        table: ScoreTable::fresh_uniform(30),
         tasks: Vec::new(),
     };
 

@@ -54,6 +54,19 @@ impl ScoreTable {
         self.counts.fill(0);
     }
 
+    /// A table with no records over `bins` bins, as `rebuild` leaves it: f and
+    /// f̄ zero, p uniform. A const fn, for [`crate::Engine::PLACEHOLDER`].
+    pub(crate) const fn fresh_uniform(bins: usize) -> ScoreTable {
+        let mut table = ScoreTable::EMPTY;
+        let mut b = 0;
+        while b < bins {
+            // rebuild's p: (1 − 0)·(1/Σ1), computed the same way.
+            table.p[b] = 1.0 * (1.0 / bins as f64);
+            b += 1;
+        }
+        table
+    }
+
     /// Back to no records, in place (no table-sized temporary).
     pub(crate) fn reset(&mut self, space: &Space, mode: WeightMode) {
         self.reset_accumulators();

@@ -317,6 +317,7 @@ fn engines_are_made_and_restored_in_place() {
     run(&mut e, 3, synthetic_score);
     e.reset(config).unwrap();
     assert_eq!(e, engine(config));
+    assert_eq!(Engine::PLACEHOLDER, engine(Config::paper_velocity()), "the placeholder is a fresh engine");
     let mut from_placeholder = Engine::PLACEHOLDER;
     from_placeholder.reset(config).unwrap();
     assert_eq!(from_placeholder, e);

@@ -184,7 +184,7 @@ pub const RMRL_GTS_MAX_SNAPSHOT_LEN: usize = 86_134;
 /// `RMRL_GTS_STRATEGY_*` and `RMRL_GTS_WEIGHT_*` codes; any other value is an
 /// error, never undefined behaviour. Symmetric kinds need tau_min = −tau_max.
 #[repr(C)]
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct RmrlGtsConfig {
     /// An `RMRL_GTS_SPACE_*` code.
     pub space_kind: i32,

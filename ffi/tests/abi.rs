@@ -10,19 +10,7 @@ use rmrl_gts::*;
 use std::ptr::{null, null_mut};
 
 fn config(kind: i32) -> RmrlGtsConfig {
-    let mut c = RmrlGtsConfig {
-        space_kind: 0,
-        strategy: 0,
-        weight_mode: 0,
-        tasks_per_epoch: 0,
-        n_epoch: 0,
-        n_interval: 0,
-        tau_min: 0.0,
-        tau_max: 0.0,
-        bin_width: 0.0,
-        delta: 0.0,
-        seed: 0,
-    };
+    let mut c = RmrlGtsConfig::default();
     assert_eq!(unsafe { rmrl_gts_config_default(&mut c) }, RMRL_GTS_OK);
     c.space_kind = kind;
     if kind != RMRL_GTS_SPACE_ONE_SIDED_1D {

@@ -16,19 +16,7 @@ fn ok(status: RmrlGtsStatus, what: &str) {
 
 /// One engine life through the ABI, `epochs` epochs long.
 fn life(kind: i32, strategy: i32, in_caller_memory: bool, epochs: u32) {
-    let mut c = RmrlGtsConfig {
-        space_kind: 0,
-        strategy: 0,
-        weight_mode: 0,
-        tasks_per_epoch: 0,
-        n_epoch: 0,
-        n_interval: 0,
-        tau_min: 0.0,
-        tau_max: 0.0,
-        bin_width: 0.0,
-        delta: 0.0,
-        seed: 0,
-    };
+    let mut c = RmrlGtsConfig::default();
     unsafe {
         ok(rmrl_gts_config_default(&mut c), "config");
         (c.space_kind, c.strategy, c.n_epoch) = (kind, strategy, 8);
