@@ -13,7 +13,8 @@ use serde::Serialize;
 /// negative score" is taken as one grid step past the test range.
 const NO_NEGATIVE_V: f64 = 5.05;
 
-/// The paper's numbers for one metric (SPEC §8, N_epoch = 1000).
+/// The paper's numbers for one metric (SPEC §8, N_epoch = 1000; the biases from
+/// the paper's Tables 1 and 2).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Reference {
     pub maml: f64,
@@ -39,6 +40,10 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Refe
             ("mean_0_3", r(44.51, 44.08)),
             ("mean_0_5", r(-33.82, -15.30)),
             ("variance_0_3", r(1168.51, 354.19)),
+            ("bias_at_0", r(-60.60, -49.72)),
+            ("bias_at_1", r(-22.49, -7.65)),
+            ("bias_at_2", r(-47.53, -20.57)),
+            ("bias_at_3", r(-115.62, -69.13)),
             ("min_v_negative", r(2.50, 3.05)),
         ],
         EnvKind::HalfcheetahVel => vec![
@@ -47,6 +52,10 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Refe
             ("mean_0_3", r(45.52, 42.73)),
             ("mean_0_5", r(-27.46, -6.12)),
             ("variance_0_3", r(748.09, 195.06)),
+            ("bias_at_0", r(-35.78, -60.50)),
+            ("bias_at_1", r(-29.69, -8.75)),
+            ("bias_at_2", r(-25.92, -31.31)),
+            ("bias_at_3", r(-113.05, -45.61)),
             ("min_v_negative", r(2.75, 3.30)),
         ],
     }
@@ -59,7 +68,19 @@ fn metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<f64> {
         _ => {
             let curve: Vec<(f64, f64)> = records.iter().map(|r| (r.task_x, r.post)).collect();
             let m = velocity_metrics(&curve);
-            vec![m.highest_score, m.v_at_highest, m.mean_0_3, m.mean_0_5, m.variance_0_3, m.min_v_negative.unwrap_or(NO_NEGATIVE_V)]
+            let min_v_negative = m.min_v_negative.unwrap_or(NO_NEGATIVE_V);
+            vec![
+                m.highest_score,
+                m.v_at_highest,
+                m.mean_0_3,
+                m.mean_0_5,
+                m.variance_0_3,
+                m.bias_at_0,
+                m.bias_at_1,
+                m.bias_at_2,
+                m.bias_at_3,
+                min_v_negative,
+            ]
         }
     }
 }
