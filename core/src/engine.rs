@@ -137,13 +137,17 @@ impl Engine {
             return Err(Error::TaskOutsideBox);
         }
         // Checked before anything is written: each task adds one to its bin's count.
+        let mut bins = [0u16; MAX_TASKS];
         let room = u32::MAX - tasks.len() as u32;
-        if tasks.iter().any(|&t| self.table.counts[self.space.bin_of(t)] > room) {
-            return Err(Error::CountOverflow);
+        for (bin, &task) in bins.iter_mut().zip(tasks) {
+            *bin = self.space.bin_of(task) as u16;
+            if self.table.counts[*bin as usize] > room {
+                return Err(Error::CountOverflow);
+            }
         }
         let mode = self.config.weight_mode;
-        for (&task, &score) in tasks.iter().zip(scores) {
-            self.table.add(mode, self.space.bin_of(task), epoch, score);
+        for (&bin, &score) in bins.iter().zip(scores) {
+            self.table.add(mode, bin as usize, epoch, score);
         }
         self.table.rebuild(&self.space, mode);
         if epoch == 0 && self.config.strategy.restricts_regions() {
