@@ -71,7 +71,7 @@ fn bad_configs_are_refused_with_their_field_named() {
         ("[hyper]\ngamma = 2.0", "hyper.gamma must be in (0, 1]"),
         ("[hyper]\nls_ratio = 0.0", "hyper.ls_ratio must be in (0, 1)"),
         ("[hyper]\nmax_kll = 0.01", "unknown field `max_kll`"),
-        ("bin_width = 0.0", "engine config: bin width must be finite and > 0"),
+        ("bin_width = 0.0", "engine config: bin width must lie in [1e-60, 1e60]"),
     ] {
         let file = dir.join("config.toml");
         std::fs::write(&file, toml).unwrap();
