@@ -457,8 +457,7 @@ pub fn paired(args: &PairedArgs) -> CliResult<report::Report> {
     let report = report::compare(load(&args.baseline)?, load(&args.candidate)?)?;
     fs::create_dir_all(&args.out).map_err(io(&args.out))?;
     write_json(&args.out.join("paired.json"), &report)?;
-    let md = args.out.join("paired.md");
-    fs::write(&md, report.markdown()).map_err(io(&md))?;
+    write_atomic(&args.out.join("paired.md"), report.markdown().as_bytes())?;
     Ok(report)
 }
 
