@@ -106,6 +106,7 @@ impl State {
 
     /// Continues from a checkpoint: its engine is restored from the snapshot.
     pub fn resume(checkpoint: Checkpoint) -> Result<State, String> {
+        checkpoint.validate()?;
         let text = &checkpoint.engine;
         let bytes = (0..text.len() / 2)
             .map(|i| text.get(2 * i..2 * i + 2).and_then(|pair| u8::from_str_radix(pair, 16).ok()))
