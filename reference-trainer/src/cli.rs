@@ -1,5 +1,6 @@
 //! The `rmrl-gts` command line: `train` and `eval`.
 
+use crate::campaign::{self, CampaignArgs};
 use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation_summary, velocity_summary};
 use crate::plots;
@@ -37,6 +38,10 @@ pub enum Command {
     /// Compare two strategies over seeds, paired by seed: the paper's numbers beside
     /// ours, per-seed differences, sign agreement, 95% bootstrap interval, verdict (SPEC §8).
     Paired(PairedArgs),
+    /// Run a paper experiment from its plan (configs/paper/*.toml): train and
+    /// evaluate every missing or unfinished run (resuming each from its
+    /// checkpoint), then aggregate: per-arm metrics, paired statistics, table.md, figures.
+    Campaign(CampaignArgs),
 }
 
 #[derive(Args, Debug)]
@@ -139,7 +144,7 @@ pub struct EvalArgs {
 
 pub type CliResult<T> = Result<T, String>;
 
-fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> String + '_ {
+pub(crate) fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> String + '_ {
     move |e| format!("{}: {e}", what.display())
 }
 
@@ -190,7 +195,7 @@ fn check_resume_options(args: &TrainArgs, run: &RunConfig) -> CliResult<()> {
 /// Writes a file so that a kill or a full disk at any moment leaves either
 /// the old file or the new one whole: a temporary file in the same folder,
 /// fsync, rename over the target, fsync of the folder.
-fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
     let mut temporary = path.as_os_str().to_owned();
     temporary.push(".tmp");
     let temporary = PathBuf::from(temporary);
@@ -202,7 +207,7 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
     fs::File::open(folder).and_then(|f| f.sync_all()).map_err(io(folder))
 }
 
-fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
+pub(crate) fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r).map_err(io(path))?;
@@ -210,7 +215,7 @@ fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
     write_atomic(path, &w.into_inner().map_err(|e| format!("{}: {e}", path.display()))?)
 }
 
-fn read_csv<T: DeserializeOwned>(path: &Path) -> CliResult<Vec<T>> {
+pub(crate) fn read_csv<T: DeserializeOwned>(path: &Path) -> CliResult<Vec<T>> {
     csv::Reader::from_path(path).map_err(io(path))?.deserialize().collect::<Result<_, _>>().map_err(io(path))
 }
 
@@ -224,7 +229,7 @@ fn append_csv<T: Serialize>(path: &Path, rows: &[T]) -> CliResult<()> {
     w.flush().map_err(io(path))
 }
 
-fn write_json<T: Serialize>(path: &Path, value: &T) -> CliResult<()> {
+pub(crate) fn write_json<T: Serialize>(path: &Path, value: &T) -> CliResult<()> {
     write_atomic(path, serde_json::to_string_pretty(value).map_err(io(path))?.as_bytes())
 }
 
@@ -290,7 +295,7 @@ impl RunFiles {
 
 /// A run's checkpoint, its config and θ checked; `eval` and the reports need
 /// only those, so they read a checkpoint of any engine version.
-fn load_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
+pub(crate) fn load_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
     let checkpoint = parse_checkpoint(files)?;
     checkpoint.validate().map_err(|e| format!("{}: {e}", files.checkpoint.display()))?;
     Ok(checkpoint)
@@ -303,57 +308,76 @@ fn parse_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
 
 /// Trains; returns the final state.
 pub fn train(args: &TrainArgs) -> CliResult<State> {
-    let files = RunFiles::new(&args.out);
-    let mut state = if args.resume {
-        let state = load_checkpoint(&files)?;
-        if read_config(&files.config)? != state.config {
-            return Err("config.toml differs from the checkpoint's config".into());
-        }
-        check_resume_options(args, &state.config)?;
-        // Rows written after the checkpoint go: those epochs are re-run identically.
-        let lengths = state
-            .csv_lengths
-            .ok_or_else(|| format!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
-        let state = State::resume(state)?;
-        truncate_csvs(&files, lengths)?;
-        state
-    } else {
-        if files.checkpoint.exists() {
-            return Err(format!("{} holds a run: pass --resume or choose another --out", args.out.display()));
-        }
-        fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-        let config = resolve_config(args)?;
-        write_atomic(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?.as_bytes())?;
-        for f in [&files.training, &files.epochs] {
-            let _ = fs::remove_file(f);
-        }
-        State::new(config)?
-    };
-    let total = state.config.epochs;
-    let stop = args.stop_after.map_or(total, |n| (state.epoch + n).min(total));
-    let bar = ProgressBar::new(u64::from(total)).with_position(u64::from(state.epoch));
+    let state = open_run(args)?;
+    let bar = ProgressBar::new(u64::from(state.config.epochs)).with_position(u64::from(state.epoch));
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} epochs  {msg}  [{elapsed_precise} < {eta_precise}]")
             .map_err(|e| e.to_string())?,
     );
+    let state = train_from(args, state, &bar)?;
+    bar.finish();
+    Ok(state)
+}
+
+/// The run `args` asks for: its checkpoint with `--resume` (checked against the
+/// options and with its CSVs cut back to it), else a fresh run folder.
+pub(crate) fn open_run(args: &TrainArgs) -> CliResult<State> {
+    if !args.resume {
+        return new_run(&args.out, resolve_config(args)?);
+    }
+    let files = RunFiles::new(&args.out);
+    let state = load_checkpoint(&files)?;
+    if read_config(&files.config)? != state.config {
+        return Err("config.toml differs from the checkpoint's config".into());
+    }
+    check_resume_options(args, &state.config)?;
+    // Rows written after the checkpoint go: those epochs are re-run identically.
+    let lengths = state
+        .csv_lengths
+        .ok_or_else(|| format!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
+    let state = State::resume(state)?;
+    truncate_csvs(&files, lengths)?;
+    Ok(state)
+}
+
+/// A fresh run of `config` in the folder `out`, which must hold no checkpoint.
+pub(crate) fn new_run(out: &Path, config: RunConfig) -> CliResult<State> {
+    let files = RunFiles::new(out);
+    if files.checkpoint.exists() {
+        return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
+    }
+    config.validate()?;
+    fs::create_dir_all(out).map_err(io(out))?;
+    write_atomic(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?.as_bytes())?;
+    for f in [&files.training, &files.epochs] {
+        let _ = fs::remove_file(f);
+    }
+    State::new(config)
+}
+
+/// Trains `state` (opened by `open_run` for `args`) to its last epoch or
+/// `--stop-after`, checkpointing as it goes; `bar` advances one step per epoch.
+pub(crate) fn train_from(args: &TrainArgs, mut state: State, bar: &ProgressBar) -> CliResult<State> {
+    let files = RunFiles::new(&args.out);
+    let total = state.config.epochs;
+    let stop = args.stop_after.map_or(total, |n| (state.epoch + n).min(total));
     while state.epoch < stop {
         let (tasks, summary) = run_epoch(&mut state)?;
         append_csv(&files.training, &tasks)?;
         append_csv(&files.epochs, std::slice::from_ref(&summary))?;
         bar.set_message(format!("return before {:8.2}  after {:8.2}", summary.mean_pre, summary.mean_post));
         bar.inc(1);
-        if state.epoch % state.config.checkpoint_every.max(1) == 0 || state.epoch == stop {
+        if state.epoch.is_multiple_of(state.config.checkpoint_every.max(1)) || state.epoch == stop {
             let checkpoint = Checkpoint { csv_lengths: Some(sync_csvs(&files)?), ..state.checkpoint()? };
             write_json(&files.checkpoint, &checkpoint)?;
         }
     }
-    bar.finish();
     training_figures(&files, &state.config)?;
     Ok(state)
 }
 
 /// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.
-fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
+pub(crate) fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
     let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
     let in_file = |path: &Path, e: String| format!("{}: {e}", path.display());
     plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve).map_err(|e| in_file(&files.epochs, e))?;
@@ -381,17 +405,17 @@ pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
     let records = evaluate(config, &state.theta, &tasks, args.episodes.unwrap_or(config.episodes), seed)?;
     write_csv(&files.eval, &records)?;
     match config.env {
+        // summary.json comes last: a run that has one is evaluated, its figure included.
         EnvKind::Navigation => {
             let summary = navigation_summary(&records, config.half_width);
-            write_json(&files.summary, &summary)?;
             let title = format!("{}, L = {}, after adaptation (mean {:.2})", config.strategy.label(), config.half_width, summary.mean_post);
             plots::navigation_heatmap(&records, config.half_width, &title, &files.heatmap)?;
+            write_json(&files.summary, &summary)?;
         }
         _ => {
-            let summary = velocity_summary(&records);
-            write_json(&files.summary, &summary)?;
             let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
             plots::velocity_scores(&records, config.half_width, &title, &files.scores)?;
+            write_json(&files.summary, &velocity_summary(&records))?;
         }
     }
     Ok(records)
@@ -411,9 +435,14 @@ pub fn compare(args: &CompareArgs) -> CliResult<()> {
 
 /// Averages evaluated runs per task and computes the paper's metrics on the mean.
 pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
+    aggregate_runs(&args.runs, &args.out, None)
+}
+
+/// `aggregate` of `runs` into `out`; `label` names them in the figure (default: their strategy).
+pub(crate) fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>) -> CliResult<()> {
     let mut evals = Vec::new();
     let mut configs = Vec::new();
-    for dir in &args.runs {
+    for dir in runs {
         let files = RunFiles::new(dir);
         configs.push(load_checkpoint(&files)?.config);
         evals.push(read_csv::<EvalRecord>(&files.eval)?);
@@ -427,11 +456,10 @@ pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
     }
     let band = average_over_seeds(&evals)?;
     let mean: Vec<EvalRecord> = band.iter().map(SeedBand::mean).collect();
-    fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    let files = RunFiles::new(&args.out);
-    write_csv(&args.out.join("aggregate.csv"), &band)?;
-    let seeds: Vec<u64> = configs.iter().map(|c| c.seed).collect();
-    let title = format!("{}, {}, {} seeds", config.env.label(), config.strategy.label(), seeds.len());
+    fs::create_dir_all(out).map_err(io(out))?;
+    let files = RunFiles::new(out);
+    write_csv(&out.join("aggregate.csv"), &band)?;
+    let title = format!("{}, {}, {} seeds", config.env.label(), label.unwrap_or(config.strategy.label()), configs.len());
     match config.env {
         EnvKind::Navigation => {
             write_json(&files.summary, &navigation_summary(&mean, config.half_width))?;
@@ -484,6 +512,7 @@ pub fn run(cli: Cli) -> CliResult<()> {
         Command::Paired(args) => {
             print!("{}", paired(&args)?.markdown());
         }
+        Command::Campaign(args) => campaign::run(&args)?,
         Command::Plot(args) => {
             plot(&args)?;
             println!("figures redrawn in {}", args.run.display());

@@ -170,6 +170,60 @@ impl SeedBand {
     }
 }
 
+/// One point of a score curve over task difficulty, averaged over seeds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CurvePoint {
+    pub difficulty: f64,
+    pub pre: f64,
+    pub post: f64,
+    /// The smallest and largest of the runs' post-adaptation scores at this difficulty.
+    pub post_min: f64,
+    pub post_max: f64,
+}
+
+/// Scores against difficulty over several runs evaluated on the same tasks:
+/// within each run, the tasks of one difficulty (one velocity, or one ring
+/// max(|x|, |y|) = d of the 2D grid) are averaged; then the runs are averaged,
+/// with their minimum and maximum. Difficulties within 1e-9 are one level.
+pub fn difficulty_curve(runs: &[Vec<EvalRecord>], difficulty: impl Fn(&EvalRecord) -> f64) -> Result<Vec<CurvePoint>, String> {
+    average_over_seeds(runs)?; // the same tasks in every run
+    let first = &runs[0];
+    let mut levels: Vec<f64> = first.iter().map(&difficulty).collect();
+    levels.sort_by(f64::total_cmp);
+    levels.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+    let level_of = |r: &EvalRecord| {
+        let d = difficulty(r);
+        levels.iter().position(|&l| (l - d).abs() <= 1e-9).expect("every task's difficulty is a level")
+    };
+    // Per run and level: (sum of pre, sum of post, count).
+    let per_run: Vec<Vec<(f64, f64, f64)>> = runs
+        .iter()
+        .map(|run| {
+            let mut sums = vec![(0.0, 0.0, 0.0); levels.len()];
+            for r in run {
+                let s = &mut sums[level_of(r)];
+                *s = (s.0 + r.pre, s.1 + r.post, s.2 + 1.0);
+            }
+            sums
+        })
+        .collect();
+    let n = runs.len() as f64;
+    Ok(levels
+        .iter()
+        .enumerate()
+        .map(|(k, &d)| {
+            let posts = per_run.iter().map(|s| s[k].1 / s[k].2);
+            CurvePoint {
+                difficulty: d,
+                pre: per_run.iter().map(|s| s[k].0 / s[k].2).sum::<f64>() / n,
+                post: posts.clone().sum::<f64>() / n,
+                post_min: posts.clone().fold(f64::INFINITY, f64::min),
+                post_max: posts.fold(f64::NEG_INFINITY, f64::max),
+            }
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,5 +259,21 @@ mod tests {
         assert_eq!((band[0].post, band[0].post_min, band[0].post_max), (4.0, 1.0, 8.0));
         let other = vec![EvalRecord { task_x: 0.55, task_y: 0.0, pre: 0.0, post: 1.0 }];
         assert!(average_over_seeds(&[r(1.0), other]).is_err());
+    }
+
+    #[test]
+    fn a_difficulty_curve_averages_each_ring_within_a_run_then_over_runs() {
+        let r = |x: f64, y: f64, post: f64| EvalRecord { task_x: x, task_y: y, pre: 2.0 * post, post };
+        let ring = |x: &EvalRecord| x.task_x.abs().max(x.task_y.abs());
+        // Run A: ring 0 scores −1; ring 1 scores −2 and −4 (mean −3). Run B: −3; −6 and −8 (mean −7).
+        let a = vec![r(0.0, 0.0, -1.0), r(1.0, 0.0, -2.0), r(0.0, -1.0, -4.0)];
+        let b = vec![r(0.0, 0.0, -3.0), r(1.0, 0.0, -6.0), r(0.0, -1.0, -8.0)];
+        let curve = difficulty_curve(&[a.clone(), b], ring).unwrap();
+        assert_eq!(curve.len(), 2);
+        assert_eq!((curve[0].difficulty, curve[0].post, curve[0].post_min, curve[0].post_max), (0.0, -2.0, -3.0, -1.0));
+        assert_eq!((curve[1].difficulty, curve[1].post, curve[1].post_min, curve[1].post_max), (1.0, -5.0, -7.0, -3.0));
+        assert_eq!(curve[1].pre, -10.0);
+        let moved = vec![r(0.0, 0.0, -1.0), r(2.0, 0.0, -2.0), r(0.0, -1.0, -4.0)];
+        assert!(difficulty_curve(&[a, moved], ring).is_err(), "runs on different tasks are refused");
     }
 }

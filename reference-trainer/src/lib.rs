@@ -14,11 +14,13 @@
 //!   streams.
 //! - **Numerics**: [`linalg`] (matrices, GEMM dispatch, CPU-specific batch
 //!   passes) and its AVX-512 kernel for 64-wide products.
-//! - **App**: [`cli`] (the `rmrl-gts` commands), [`run_config`] (a run's
-//!   configuration), [`eval`] (SPEC §8's evaluation and metrics), [`stats`]
-//!   and [`report`] (the paired comparison over seeds), [`plots`].
+//! - **App**: [`cli`] (the `rmrl-gts` commands), [`campaign`] (a paper
+//!   experiment as a plan of runs), [`run_config`] (a run's configuration),
+//!   [`eval`] (SPEC §8's evaluation and metrics), [`stats`] and [`report`]
+//!   (the paired comparison over seeds), [`plots`].
 
 pub mod advantage;
+pub mod campaign;
 pub mod cli;
 pub mod env;
 pub mod eval;

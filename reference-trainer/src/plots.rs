@@ -1,7 +1,7 @@
 //! The figures: learning curves and the 2D heat map of the test grid (paper Fig. 9),
 //! each as PNG and SVG.
 
-use crate::eval::{EvalRecord, SeedBand};
+use crate::eval::{CurvePoint, EvalRecord, SeedBand};
 use crate::trainer::{EpochRecord, TaskRecord};
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -120,15 +120,21 @@ struct Line {
     points: Vec<(f64, f64)>,
 }
 
+/// A shaded band of y over x (min and max over seeds): (x, low, high) points.
+struct Band {
+    color: RGBColor,
+    points: Vec<(f64, f64, f64)>,
+}
+
 /// A chart of lines, optionally with a shaded band of x (a training range)
-/// and a band of y around the lines (min and max over seeds).
+/// and bands of y around the lines.
 struct LineChart<'a> {
     title: &'a str,
     x_desc: &'a str,
     y_desc: &'a str,
     lines: Vec<Line>,
     shade_x: Option<(f64, f64)>,
-    band: Vec<(f64, f64, f64)>,
+    bands: Vec<Band>,
     legend: SeriesLabelPosition,
 }
 
@@ -140,7 +146,7 @@ where
     DB::ErrorType: 'static,
 {
     area.fill(&WHITE).map_err(err)?;
-    let band = c.band.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
+    let band = c.bands.iter().flat_map(|b| b.points.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]));
     let points = || c.lines.iter().flat_map(|l| l.points.iter().copied()).chain(band.clone());
     let (x_lo, x_hi) = range(points().map(|(x, _)| x))?;
     let (lo, hi) = range(points().map(|(_, y)| y))?;
@@ -157,10 +163,10 @@ where
     if let Some((a, b)) = c.shade_x {
         chart.draw_series(std::iter::once(Rectangle::new([(a, y_lo), (b, y_hi)], RGBColor(0, 200, 0).mix(0.08).filled()))).map_err(err)?;
     }
-    if !c.band.is_empty() {
+    for band in &c.bands {
         let outline: Vec<(f64, f64)> =
-            c.band.iter().map(|&(x, lo, _)| (x, lo)).chain(c.band.iter().rev().map(|&(x, _, hi)| (x, hi))).collect();
-        chart.draw_series(std::iter::once(Polygon::new(outline, BLUE.mix(0.2).filled()))).map_err(err)?;
+            band.points.iter().map(|&(x, lo, _)| (x, lo)).chain(band.points.iter().rev().map(|&(x, _, hi)| (x, hi))).collect();
+        chart.draw_series(std::iter::once(Polygon::new(outline, band.color.mix(0.2).filled()))).map_err(err)?;
     }
     for line in &c.lines {
         let color = line.color;
@@ -194,7 +200,7 @@ pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotR
         y_desc: "mean return",
         lines: vec![line("before adaptation", GREY, |e| e.mean_pre), line("after adaptation", BLUE, |e| e.mean_post)],
         shade_x: None,
-        band: Vec::new(),
+        bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
@@ -205,13 +211,10 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
     let lines = series
         .iter()
         .enumerate()
-        .map(|(i, (label, epochs))| {
-            let (r, g, b) = Palette99::pick(i).rgb();
-            Line {
-                label: label.clone(),
-                color: RGBColor(r, g, b),
-                points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect(),
-            }
+        .map(|(i, (label, epochs))| Line {
+            label: label.clone(),
+            color: series_color(i),
+            points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect(),
         })
         .collect();
     let chart = LineChart {
@@ -220,7 +223,7 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
         y_desc: "mean return after adaptation",
         lines,
         shade_x: None,
-        band: Vec::new(),
+        bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
@@ -239,7 +242,7 @@ pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Pat
         y_desc: "score (mean return)",
         lines: vec![line("before adaptation", GREY, |r| r.pre), line("after adaptation", BLUE, |r| r.post)],
         shade_x: Some((0.0, top)),
-        band: Vec::new(),
+        bands: Vec::new(),
         legend: SeriesLabelPosition::UpperRight,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
@@ -256,8 +259,55 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
             Line { label: "mean after adaptation".into(), color: BLUE, points: band.iter().map(|b| (b.task_x, b.post)).collect() },
         ],
         shade_x: Some((0.0, top)),
-        band: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect(),
+        bands: vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }],
         legend: SeriesLabelPosition::UpperRight,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
+/// The colour of the `i`-th of several series.
+fn series_color(i: usize) -> RGBColor {
+    let (r, g, b) = Palette99::pick(i).rgb();
+    RGBColor(r, g, b)
+}
+
+/// Several arms' seed-mean post-adaptation score against task difficulty, each
+/// with its seeds' min–max band, training range shaded (the paper's Figs. 6–8).
+pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x: (f64, f64), title: &str, stem: &Path) -> PlotResult {
+    let mut lines = Vec::new();
+    let mut bands = Vec::new();
+    for (i, (label, curve)) in series.iter().enumerate() {
+        let color = series_color(i);
+        lines.push(Line { label: label.clone(), color, points: curve.iter().map(|p| (p.difficulty, p.post)).collect() });
+        bands.push(Band { color, points: curve.iter().map(|p| (p.difficulty, p.post_min, p.post_max)).collect() });
+    }
+    let chart = LineChart {
+        title,
+        x_desc,
+        y_desc: "score after adaptation",
+        lines,
+        shade_x: Some(shade_x),
+        bands,
+        legend: SeriesLabelPosition::UpperRight,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
+/// Seed-mean scores at fixed tasks against N_epoch, one line per strategy and task (the paper's Fig. 9).
+pub fn scores_against_epochs(series: &[(String, Vec<(f64, f64)>)], title: &str, stem: &Path) -> PlotResult {
+    let lines = series
+        .iter()
+        .enumerate()
+        .map(|(i, (label, points))| Line { label: label.clone(), color: series_color(i), points: points.clone() })
+        .collect();
+    let chart = LineChart {
+        title,
+        x_desc: "N_epoch",
+        y_desc: "score after adaptation",
+        lines,
+        shade_x: None,
+        bands: Vec::new(),
+        legend: SeriesLabelPosition::LowerRight,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }

@@ -5,7 +5,7 @@
 
 use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, navigation_summary, velocity_metrics};
-use crate::run_config::{RunConfig, StrategyName};
+use crate::run_config::{RunConfig, StrategyName, WeightName};
 use crate::stats::{Direction, Paired, Verdict, paired};
 use serde::Serialize;
 
@@ -85,6 +85,11 @@ fn metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<f64> {
     }
 }
 
+/// SPEC §8's metrics of one evaluation (after adaptation), by name.
+pub fn named_metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<(&'static str, f64)> {
+    metric_names(config.env, config.half_width).into_iter().map(|(name, _)| name).zip(metrics(config, records)).collect()
+}
+
 /// One metric's row of the report.
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
@@ -113,6 +118,9 @@ pub struct Report {
     pub epochs: u32,
     pub baseline: StrategyName,
     pub candidate: StrategyName,
+    /// How the report names each side: the strategy's label unless the caller names its arms.
+    pub baseline_label: String,
+    pub candidate_label: String,
     pub seeds: Vec<u64>,
     pub rows: Vec<Row>,
 }
@@ -147,8 +155,10 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String
     let per_seed = |runs: &Runs| -> Vec<Vec<f64>> { runs.iter().map(|(c, r)| metrics(c, r)).collect() };
     let (base_mean, cand_mean) = (averaged(&baseline)?, averaged(&candidate)?);
     let (base_seeds, cand_seeds) = (per_seed(&baseline), per_seed(&candidate));
-    // A paper claim exists for RMRL-GTS against MAML; other pairs get the statistics only.
-    let claimed = (baseline_strategy, candidate_strategy) == (StrategyName::Uniform, StrategyName::RmrlGts);
+    // A paper claim exists for RMRL-GTS (with the paper's epoch weights) against MAML;
+    // other pairs get the statistics only.
+    let claimed = (baseline_strategy, candidate_strategy) == (StrategyName::Uniform, StrategyName::RmrlGts)
+        && candidate.iter().all(|(c, _)| c.weight_mode == WeightName::Paper);
     let rows = metric_names(first.env, first.half_width)
         .into_iter()
         .enumerate()
@@ -174,6 +184,8 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String
         epochs: first.epochs,
         baseline: baseline_strategy,
         candidate: candidate_strategy,
+        baseline_label: baseline_strategy.label().into(),
+        candidate_label: candidate_strategy.label().into(),
         seeds,
         rows,
     })
@@ -186,7 +198,7 @@ impl Report {
             EnvKind::Navigation => format!("[-{0}, {0}]²", self.half_width),
             _ => format!("v ∈ [0, {}]", self.half_width),
         };
-        let (b, c) = (self.baseline.label(), self.candidate.label());
+        let (b, c) = (&self.baseline_label, &self.candidate_label);
         let mut out = format!(
             "{}, training box {box_name}, N_epoch {}: {c} against {b}, seeds {:?}.\n\
              Ours: the metric of the per-task mean over seeds (SPEC §8). Paper: N_epoch 1000.\n\

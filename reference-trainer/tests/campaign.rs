@@ -1,0 +1,214 @@
+//! `rmrl-gts campaign` end to end on a tiny plan: a campaign killed again and
+//! again (SIGKILL and SIGINT, mid-run, between runs, while evaluating) and
+//! started again each time ends with the same files, bit for bit, as one run
+//! straight through; `--status` counts what is done.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const PLAN: &str = r#"
+title = "tiny campaign"
+seeds = [0, 1]
+[base]
+env = "navigation"
+epochs = 8
+tasks = 4
+episodes = 2
+horizon = 10
+hidden = [8]
+checkpoint_every = 2
+[[arm]]
+name = "uniform"
+config = { strategy = "uniform" }
+[[arm]]
+name = "rmrl_gts"
+stage = 1
+config = { strategy = "rmrl_gts" }
+[[compare]]
+baseline = "uniform"
+candidate = "rmrl_gts"
+[[figure]]
+kind = "overlay"
+name = "overlay"
+title = "tiny overlay"
+arms = ["uniform", "rmrl_gts"]
+[[figure]]
+kind = "samples"
+name = "samples"
+seed = 1
+arms = ["uniform", "rmrl_gts"]
+"#;
+
+/// The epochs.csv columns that are wall times: they differ between any two runs.
+const TIMING_COLUMNS: [&str; 6] = ["sampling_s", "physics_s", "inner_s", "meta_gradient_s", "cg_s", "line_search_s"];
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rmrl-gts-campaign-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn campaign(plan: &Path, out: &Path, extra: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_rmrl-gts"));
+    command.arg("campaign").arg(plan).arg("--out").arg(out).args(extra).stdout(Stdio::piped()).stderr(Stdio::null());
+    command
+}
+
+/// Every file under `dir` (write_atomic's leftover temporaries aside), with
+/// its content; epochs.csv without its timing columns, and checkpoint.json
+/// without the byte length of epochs.csv (which the timings' digits change).
+fn contents(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().is_some_and(|e| e == "tmp") {
+                continue;
+            }
+            let mut bytes = std::fs::read(&path).unwrap();
+            if path.file_name().unwrap() == "epochs.csv" {
+                bytes = without_timing(&String::from_utf8(bytes).unwrap()).into_bytes();
+            }
+            if path.file_name().unwrap() == "checkpoint.json" {
+                let mut value: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                let lengths = value["csv_lengths"].as_object_mut().unwrap();
+                assert!(lengths.remove("epochs").is_some() && lengths.contains_key("training"));
+                bytes = serde_json::to_vec(&value).unwrap();
+            }
+            files.insert(path.strip_prefix(dir).unwrap().to_path_buf(), bytes);
+        }
+    }
+    files
+}
+
+fn without_timing(csv: &str) -> String {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let keep: Vec<usize> = (0..header.len()).filter(|&i| !TIMING_COLUMNS.contains(&header[i])).collect();
+    assert_eq!(keep.len(), header.len() - TIMING_COLUMNS.len(), "epochs.csv has every timing column: {header:?}");
+    std::iter::once(header.join(","))
+        .chain(lines.map(|l| {
+            let fields: Vec<&str> = l.split(',').collect();
+            keep.iter().map(|&i| fields[i]).collect::<Vec<_>>().join(",")
+        }))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Epochs checkpointed so far over every run of the campaign in `out`.
+fn checkpointed_epochs(out: &Path) -> u64 {
+    let mut total = 0;
+    for arm in ["uniform", "rmrl_gts"] {
+        for seed in [0, 1] {
+            let path = out.join("runs").join(arm).join(format!("seed{seed}")).join("checkpoint.json");
+            if let Ok(text) = std::fs::read_to_string(path) {
+                let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+                total += value["epoch"].as_u64().unwrap();
+            }
+        }
+    }
+    total
+}
+
+fn status(plan: &Path, out: &Path) -> String {
+    let output = campaign(plan, out, &["--status"]).output().unwrap();
+    assert!(output.status.success());
+    String::from_utf8(output.stdout).unwrap()
+}
+
+#[test]
+fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_straight() {
+    let dir = scratch("kill");
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+
+    let straight = dir.join("straight");
+    assert!(status(&plan, &straight).contains("no epoch of this plan is measured yet"));
+    let output = campaign(&plan, &straight, &[]).output().unwrap();
+    assert!(output.status.success());
+    assert!(String::from_utf8(output.stdout).unwrap().contains("## RMRL-GTS against MAML (uniform)"));
+    let expected = contents(&straight);
+    for file in ["table.md", "compare/rmrl_gts-vs-uniform/paired.md", "arms/uniform/heatmap.png", "figures/overlay.svg"] {
+        assert!(expected.contains_key(Path::new(file)), "{file} is written");
+    }
+    assert!(status(&plan, &straight).contains("4 of 4 runs finished and evaluated; 0 to train, 0 to evaluate."));
+
+    // Kill the campaign as soon as each new checkpoint lands (or at once when
+    // none does), alternating SIGKILL and SIGINT, until it finishes by itself.
+    let killed = dir.join("killed");
+    let (mut kills, mut mid_run_kills, mut end_kills) = (0, 0, 0u64);
+    for attempt in 0.. {
+        assert!(attempt < 60, "the campaign never finished");
+        let before = checkpointed_epochs(&killed);
+        let mut child = campaign(&plan, &killed, &[]).spawn().unwrap();
+        let clock = Instant::now();
+        let finished = loop {
+            if let Some(exit) = child.try_wait().unwrap() {
+                assert!(exit.success(), "attempt {attempt}: the campaign failed");
+                break true;
+            }
+            let now = checkpointed_epochs(&killed);
+            // Once every epoch is checkpointed the campaign evaluates and
+            // reports: kill it there too, a little later each time.
+            let at_end = now == 32 && end_kills < 4 && clock.elapsed() > Duration::from_millis(5 + 25 * end_kills);
+            if now > before || at_end {
+                let signal = if kills % 2 == 0 { "-KILL" } else { "-INT" };
+                Command::new("kill").arg(signal).arg(child.id().to_string()).status().unwrap();
+                child.wait().unwrap();
+                kills += 1;
+                mid_run_kills += usize::from(!now.is_multiple_of(8));
+                end_kills += u64::from(at_end && now == before);
+                break false;
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        };
+        if finished {
+            break;
+        }
+    }
+    eprintln!("{kills} kills, {mid_run_kills} in the middle of a run, {end_kills} after the last checkpoint");
+    assert!(kills >= 8 && mid_run_kills >= 2, "{kills} kills, {mid_run_kills} in the middle of a run");
+    let got = contents(&killed);
+    assert_eq!(got.keys().collect::<Vec<_>>(), expected.keys().collect::<Vec<_>>());
+    for (path, bytes) in &expected {
+        assert!(got[path] == *bytes, "{} differs after {kills} kills", path.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn status_and_stages_report_and_limit_what_is_done() {
+    let dir = scratch("stages");
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let out = dir.join("out");
+    // Stage 0 only: the uniform arm; the report has no pair yet.
+    let output = campaign(&plan, &out, &["--last-stage", "0"]).output().unwrap();
+    assert!(output.status.success());
+    let table = String::from_utf8(output.stdout).unwrap();
+    assert!(table.contains("2 of 4 runs evaluated — a partial campaign"), "{table}");
+    assert!(table.contains("No seed is evaluated in both arms yet."));
+    let report = status(&plan, &out);
+    assert!(report.contains("| uniform | 2 | 2 | 2 | 16/16 |"), "{report}");
+    assert!(report.contains("| rmrl_gts | 2 | 0 | 0 | 0/16 |"), "{report}");
+    assert!(report.contains("2 of 4 runs finished and evaluated; 2 to train, 2 to evaluate."), "{report}");
+    assert!(report.contains("16 epochs left: about"), "an estimate from the uniform arm's epochs: {report}");
+    assert!(report.contains("Unfinished, in campaign order: rmrl_gts/seed0 (0/8), rmrl_gts/seed1 (0/8)."), "{report}");
+
+    // A run folder holding another configuration is refused, not overwritten.
+    let other = PLAN.replace("epochs = 8", "epochs = 9");
+    std::fs::write(&plan, other).unwrap();
+    let output = campaign(&plan, &out, &[]).stderr(Stdio::piped()).output().unwrap();
+    assert!(!output.status.success());
+    let message = String::from_utf8(output.stderr).unwrap();
+    assert!(message.contains("holds a run of another configuration than the plan's arm uniform"), "{message}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
