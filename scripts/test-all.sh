@@ -2,7 +2,7 @@
 # Sets up and runs every test of the project: rustfmt, clippy and rustdoc with
 # warnings as errors, the Rust test suites (MuJoCo ones included, on MuJoCo
 # installed by scripts/setup-mujoco.sh), the no_std/no-alloc build proofs, and
-# the C, C++ and Python callers of the ABI.
+# the C, C++ and Python (ctypes) callers of the ABI, and the Python package.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -21,4 +21,5 @@ cargo test --locked --features rmrl-gts-trainer/mujoco
 cargo test --locked -p rmrl-gts-ffi --test stack --profile dev
 bash scripts/check-nostd.sh
 bash tests/run-abi.sh
+bash scripts/test-python.sh
 echo "all tests passed"

@@ -53,6 +53,8 @@ def load(path):
         "rmrl_gts_bin_difficulty": [engine, C.POINTER(C.c_double), SIZE, C.POINTER(SIZE)],
         "rmrl_gts_snapshot_len": [engine, C.POINTER(SIZE)],
         "rmrl_gts_save": [engine, C.POINTER(C.c_uint8), SIZE, C.POINTER(SIZE)],
+        "rmrl_gts_f": [engine, C.POINTER(C.c_double), SIZE, C.POINTER(SIZE)],
+        "rmrl_gts_f_bar": [engine, C.POINTER(C.c_double), SIZE, C.POINTER(SIZE)],
     }
     for name, argtypes in signatures.items():
         fn = getattr(lib, name)

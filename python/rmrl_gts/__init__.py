@@ -1,0 +1,39 @@
+"""RMRL-GTS curriculum task sampling for meta-RL trainers.
+
+`Engine` is the curriculum engine of the paper (SPEC §3-§6): each epoch,
+``next_tasks(epoch)`` gives the tasks to train on and ``record(epoch, tasks,
+scores)`` takes back their post-adaptation scores. `CurriculumTaskSampler`
+wraps it in the form pytorch-maml-rl's training loop uses. Every refusal
+raises an `EngineError` subclass and leaves the engine unchanged.
+"""
+
+from ._native import (
+    MAX_BINS_PER_AXIS,
+    MAX_SNAPSHOT_LEN,
+    MAX_TASKS,
+    SNAPSHOT_VERSION,
+    VERSION,
+    CallOrderError,
+    ConfigError,
+    Engine,
+    EngineError,
+    InvalidInputError,
+    SnapshotError,
+)
+from .sampler import CurriculumTaskSampler
+
+__version__ = VERSION
+__all__ = [
+    "Engine",
+    "CurriculumTaskSampler",
+    "EngineError",
+    "ConfigError",
+    "CallOrderError",
+    "InvalidInputError",
+    "SnapshotError",
+    "MAX_TASKS",
+    "MAX_BINS_PER_AXIS",
+    "MAX_SNAPSHOT_LEN",
+    "SNAPSHOT_VERSION",
+    "VERSION",
+]

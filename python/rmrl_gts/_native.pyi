@@ -1,0 +1,93 @@
+"""Types of the native module (python/src/lib.rs)."""
+
+from typing import Any, Literal, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+SpaceKind = Literal["one_sided_1d", "symmetric_1d", "symmetric_2d"]
+StrategyName = Literal["uniform", "approach1", "approach2", "rmrl_gts"]
+WeightModeName = Literal["paper", "weighted_mean"]
+RegionName = Literal["all", "easy", "middle", "difficult"]
+
+MAX_TASKS: int
+MAX_BINS_PER_AXIS: int
+MAX_SNAPSHOT_LEN: int
+SNAPSHOT_VERSION: int
+VERSION: str
+
+class EngineError(Exception):
+    """The engine refused a call; the engine is unchanged."""
+
+    kind: str
+    """The refusal's name in snake case, e.g. "wrong_epoch", "task_outside_box", "bad_argument"."""
+
+class ConfigError(EngineError): ...
+class CallOrderError(EngineError): ...
+class InvalidInputError(EngineError): ...
+class SnapshotError(EngineError): ...
+
+class Config(TypedDict):
+    kind: SpaceKind
+    strategy: StrategyName
+    weight_mode: WeightModeName
+    tau_min: float
+    tau_max: float
+    bin_width: float
+    delta: float
+    tasks_per_epoch: int
+    n_epoch: int
+    n_interval: int
+    seed: int
+
+class Regions(TypedDict):
+    m1: float
+    m2: float
+    expansions: int
+    tau_mean: float
+
+class Engine:
+    """The curriculum engine: next_tasks(e), then record(e, ...), for e = 0, 1, 2, ..."""
+
+    def __init__(
+        self,
+        *,
+        kind: SpaceKind | None = None,
+        strategy: StrategyName | None = None,
+        weight_mode: WeightModeName | None = None,
+        tau_min: float | None = None,
+        tau_max: float | None = None,
+        bin_width: float | None = None,
+        delta: float | None = None,
+        tasks_per_epoch: int | None = None,
+        n_epoch: int | None = None,
+        n_interval: int | None = None,
+        seed: int | None = None,
+    ) -> None: ...
+    @property
+    def config(self) -> Config: ...
+    @property
+    def epoch(self) -> int: ...
+    @property
+    def awaiting_record(self) -> bool: ...
+    @property
+    def dim(self) -> Literal[1, 2]: ...
+    @property
+    def bins(self) -> tuple[int] | tuple[int, int]: ...
+    def next_tasks(self, epoch: int) -> npt.NDArray[np.float64]: ...
+    @property
+    def tasks(self) -> npt.NDArray[np.float64]: ...
+    def record(self, epoch: int, tasks: npt.ArrayLike, scores: npt.ArrayLike) -> None: ...
+    def regions(self) -> Regions: ...
+    def region_of(self, task: npt.ArrayLike) -> Literal["easy", "middle", "difficult"]: ...
+    def f(self) -> npt.NDArray[np.float64]: ...
+    def f_bar(self) -> npt.NDArray[np.float64]: ...
+    def p(self, region: RegionName = "all") -> npt.NDArray[np.float64]: ...
+    def bin_difficulty(self) -> npt.NDArray[np.float64]: ...
+    def save(self) -> bytes: ...
+    @staticmethod
+    def restore(snapshot: bytes) -> Engine: ...
+    def __reduce__(self) -> tuple[Any, tuple[bytes]]: ...
+    def __copy__(self) -> Engine: ...
+    def __deepcopy__(self, memo: Any) -> Engine: ...
+    def __eq__(self, other: object) -> bool: ...

@@ -1,0 +1,433 @@
+//! `rmrl_gts._native`: the curriculum engine of `rmrl-gts-core` as a Python
+//! class, with numpy arrays in and out. The Python package `rmrl_gts`
+//! re-exports it with its task-sampler adapter; `_native.pyi` gives the types.
+//!
+//! Every refusal of the core becomes an exception of its kind carrying the
+//! core's message, and, as in the core, a refused call changes nothing: each
+//! method converts and checks its arguments before it calls the engine.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBytes, PyDict, PyTuple};
+use rmrl_gts_core::{Config, Engine as Core, Error, MAX_SNAPSHOT_LEN, MAX_TASKS, Point, Region, SpaceKind, Strategy, WeightMode};
+
+create_exception!(
+    _native,
+    EngineError,
+    PyException,
+    "The engine refused a call; `kind` names why, the message says it. The engine is unchanged."
+);
+create_exception!(
+    _native,
+    ConfigError,
+    EngineError,
+    "The configuration is invalid (a field out of range, a box of the wrong shape, too many bins or tasks)."
+);
+create_exception!(
+    _native,
+    CallOrderError,
+    EngineError,
+    "A call out of order: the wrong epoch, next_tasks twice, record before next_tasks, or regions before epoch 0 is recorded."
+);
+create_exception!(
+    _native,
+    InvalidInputError,
+    EngineError,
+    "A bad argument: a wrong shape or dtype, NaN or out-of-range scores, tasks outside the box, an unknown region."
+);
+create_exception!(_native, SnapshotError, EngineError, "A snapshot that is truncated, corrupted, or of another format version.");
+
+/// The exception of a core refusal: its class by kind, the core's message, and
+/// `kind`, the variant's name in snake case.
+fn raise(py: Python<'_>, error: Error) -> PyErr {
+    use Error::*;
+    let message = error.message();
+    let err = match error {
+        InvalidSpaceKind
+        | InvalidStrategy
+        | InvalidWeightMode
+        | InvalidBox
+        | InvalidBinWidth
+        | TooManyBins
+        | InvalidDelta
+        | InvalidTaskCount
+        | TaskCountOverCapacity
+        | InvalidEpochCount
+        | InvalidIntervalCount => ConfigError::new_err(message),
+        WrongEpoch | OutOfOrder | NoRegions => CallOrderError::new_err(message),
+        LengthMismatch | EmptyRecord | LengthOverCapacity | NonFiniteScore | TaskOutsideBox | BufferTooSmall | InvalidRegion
+        | ScoreOutOfRange | CountOverflow => InvalidInputError::new_err(message),
+        BadSnapshot | SnapshotVersion => SnapshotError::new_err(message),
+    };
+    let kind = snake_case(&format!("{error:?}"));
+    // Setting an attribute on a fresh exception object cannot fail but for memory.
+    let _ = err.value(py).setattr("kind", kind);
+    err
+}
+
+fn snake_case(name: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() && i > 0 {
+            out.push('_');
+        }
+        out.push(c.to_ascii_lowercase());
+    }
+    out
+}
+
+/// An InvalidInputError of the binding's own (shapes, dtypes, names), kind `bad_argument`.
+fn bad_argument(py: Python<'_>, message: String) -> PyErr {
+    let err = InvalidInputError::new_err(message);
+    let _ = err.value(py).setattr("kind", "bad_argument");
+    err
+}
+
+/// A name of the C ABI and the trainer to its value, or a bad_argument naming the choices.
+fn parse<T: Copy>(py: Python<'_>, what: &str, name: &str, choices: &[(&str, T)]) -> PyResult<T> {
+    choices.iter().find(|(n, _)| *n == name).map(|&(_, v)| v).ok_or_else(|| {
+        let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+        let err = ConfigError::new_err(format!("{what} must be one of {}, not {name:?}", names.join(", ")));
+        let _ = err.value(py).setattr("kind", format!("invalid_{what}"));
+        err
+    })
+}
+
+const KINDS: [(&str, SpaceKind); 3] =
+    [("one_sided_1d", SpaceKind::OneSided1D), ("symmetric_1d", SpaceKind::Symmetric1D), ("symmetric_2d", SpaceKind::Symmetric2D)];
+const STRATEGIES: [(&str, Strategy); 4] = [
+    ("uniform", Strategy::Uniform),
+    ("approach1", Strategy::Approach1),
+    ("approach2", Strategy::Approach2),
+    ("rmrl_gts", Strategy::RmrlGts),
+];
+const WEIGHT_MODES: [(&str, WeightMode); 2] = [("paper", WeightMode::Paper), ("weighted_mean", WeightMode::WeightedMean)];
+const REGIONS: [(&str, Option<Region>); 4] =
+    [("all", None), ("easy", Some(Region::Easy)), ("middle", Some(Region::Middle)), ("difficult", Some(Region::Difficult))];
+
+fn name_of<T: PartialEq>(choices: &[(&'static str, T)], value: T) -> &'static str {
+    choices.iter().find(|(_, v)| *v == value).map_or("?", |(n, _)| n)
+}
+
+/// A float64 array of `value`: numpy arrays of float64 as they are, anything
+/// else through `numpy.asarray(value, dtype=float64)`.
+fn float_array<'py>(py: Python<'py>, what: &str, value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(array) = value.cast::<PyArrayDyn<f64>>() {
+        return Ok(array.clone());
+    }
+    static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+    let asarray = ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> { Ok(py.import("numpy")?.getattr("asarray")?.unbind()) })?;
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", "float64")?;
+    let converted = asarray
+        .bind(py)
+        .call((value,), Some(&kwargs))
+        .map_err(|e| bad_argument(py, format!("{what} must be numbers convertible to float64: {e}")))?;
+    converted.cast_into::<PyArrayDyn<f64>>().map_err(|e| bad_argument(py, format!("{what}: {e}")))
+}
+
+/// The curriculum engine (SPEC §3–§6): `next_tasks(e)`, then `record(e, …)`,
+/// for e = 0, 1, 2, … A refused call raises an `EngineError` subclass and
+/// changes nothing.
+#[pyclass(module = "rmrl_gts._native", name = "Engine")]
+pub struct Engine {
+    /// Boxed: the engine is a fixed-capacity value of some 180 KB.
+    core: Box<Core>,
+}
+
+impl Engine {
+    fn from_core(core: Box<Core>) -> Self {
+        Engine { core }
+    }
+
+    /// An engine of `config`, built in place in its box (no engine-sized stack value).
+    fn build(py: Python<'_>, config: Config) -> PyResult<Self> {
+        let mut core = Box::new(Core::PLACEHOLDER);
+        core.reset(config).map_err(|e| raise(py, e))?;
+        Ok(Engine::from_core(core))
+    }
+
+    fn dim(&self) -> usize {
+        self.core.space().dim()
+    }
+
+    /// Per-bin values as an array: (bins,) in 1D, (ny, nx) in 2D (bin iy·nx + ix at [iy, ix]).
+    fn per_bin<'py>(&self, py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyAny>> {
+        let space = self.core.space();
+        let flat = PyArray1::from_slice(py, values);
+        if space.dim() == 1 {
+            return Ok(flat.into_any());
+        }
+        let (nx, ny) = space.shape();
+        Ok(flat.reshape([ny, nx])?.into_any())
+    }
+}
+
+#[pymethods]
+impl Engine {
+    /// A fresh engine. Every argument is keyword-only and defaults to the
+    /// paper's velocity setting, `rmrl_gts_config_default` of the C ABI:
+    /// kind "one_sided_1d", strategy "rmrl_gts", weight_mode "paper",
+    /// tau_min 0.0, tau_max 3.0, bin_width 0.1, delta 0.1, tasks_per_epoch 40,
+    /// n_epoch 200, n_interval 10, seed 0. The names are the Rust `Config`'s.
+    #[new]
+    #[pyo3(signature = (*, kind=None, strategy=None, weight_mode=None, tau_min=None, tau_max=None, bin_width=None, delta=None,
+                        tasks_per_epoch=None, n_epoch=None, n_interval=None, seed=None))]
+    #[allow(clippy::too_many_arguments)] // one keyword per Config field, as Python callers expect
+    fn new(
+        py: Python<'_>,
+        kind: Option<&str>,
+        strategy: Option<&str>,
+        weight_mode: Option<&str>,
+        tau_min: Option<f64>,
+        tau_max: Option<f64>,
+        bin_width: Option<f64>,
+        delta: Option<f64>,
+        tasks_per_epoch: Option<u32>,
+        n_epoch: Option<u32>,
+        n_interval: Option<u32>,
+        seed: Option<u64>,
+    ) -> PyResult<Self> {
+        let d = Config::paper_velocity();
+        let config = Config {
+            kind: kind.map_or(Ok(d.kind), |k| parse(py, "kind", k, &KINDS))?,
+            strategy: strategy.map_or(Ok(d.strategy), |s| parse(py, "strategy", s, &STRATEGIES))?,
+            weight_mode: weight_mode.map_or(Ok(d.weight_mode), |w| parse(py, "weight_mode", w, &WEIGHT_MODES))?,
+            tau_min: tau_min.unwrap_or(d.tau_min),
+            tau_max: tau_max.unwrap_or(d.tau_max),
+            bin_width: bin_width.unwrap_or(d.bin_width),
+            delta: delta.unwrap_or(d.delta),
+            tasks_per_epoch: tasks_per_epoch.unwrap_or(d.tasks_per_epoch),
+            n_epoch: n_epoch.unwrap_or(d.n_epoch),
+            n_interval: n_interval.unwrap_or(d.n_interval),
+            seed: seed.unwrap_or(d.seed),
+        };
+        Engine::build(py, config)
+    }
+
+    /// The configuration, as the keyword arguments that make this engine.
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.core.config();
+        let d = PyDict::new(py);
+        d.set_item("kind", name_of(&KINDS, c.kind))?;
+        d.set_item("strategy", name_of(&STRATEGIES, c.strategy))?;
+        d.set_item("weight_mode", name_of(&WEIGHT_MODES, c.weight_mode))?;
+        d.set_item("tau_min", c.tau_min)?;
+        d.set_item("tau_max", c.tau_max)?;
+        d.set_item("bin_width", c.bin_width)?;
+        d.set_item("delta", c.delta)?;
+        d.set_item("tasks_per_epoch", c.tasks_per_epoch)?;
+        d.set_item("n_epoch", c.n_epoch)?;
+        d.set_item("n_interval", c.n_interval)?;
+        d.set_item("seed", c.seed)?;
+        Ok(d)
+    }
+
+    /// The epoch the next `next_tasks` (or the pending `record`) is for.
+    #[getter]
+    fn epoch(&self) -> u32 {
+        self.core.epoch()
+    }
+
+    /// True between `next_tasks(e)` and `record(e, …)`.
+    #[getter]
+    fn awaiting_record(&self) -> bool {
+        self.core.awaiting_record()
+    }
+
+    /// Coordinates per task: 1 or 2.
+    #[getter(dim)]
+    fn py_dim(&self) -> usize {
+        self.dim()
+    }
+
+    /// Bins along each axis: (nx,) in 1D, (ny, nx) in 2D, the shape of `f`, `f_bar` and `p`.
+    #[getter]
+    fn bins<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let (nx, ny) = self.core.space().shape();
+        if self.dim() == 1 { PyTuple::new(py, [nx]) } else { PyTuple::new(py, [ny, nx]) }
+    }
+
+    /// The tasks of `epoch`, an array of shape (N, dim).
+    fn next_tasks<'py>(&mut self, py: Python<'py>, epoch: u32) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.core.next_tasks(epoch).map_err(|e| raise(py, e))?;
+        self.tasks(py)
+    }
+
+    /// The tasks of the last `next_tasks` (the pending ones while `awaiting_record`), shape (N, dim).
+    #[getter]
+    fn tasks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let dim = self.dim();
+        let tasks = self.core.tasks();
+        let coords: Vec<f64> = tasks.iter().flat_map(|t| t[..dim].iter().copied()).collect();
+        let array = Array2::from_shape_vec((tasks.len(), dim), coords).map_err(|e| bad_argument(py, e.to_string()))?;
+        Ok(array.into_pyarray(py))
+    }
+
+    /// Records the post-adaptation score of each of `epoch`'s tasks. `tasks`
+    /// has shape (N, dim), or (N,) in 1D; `scores` has shape (N,). Numpy
+    /// arrays or sequences of numbers.
+    fn record(&mut self, py: Python<'_>, epoch: u32, tasks: &Bound<'_, PyAny>, scores: &Bound<'_, PyAny>) -> PyResult<()> {
+        let dim = self.dim();
+        let tasks = float_array(py, "tasks", tasks)?;
+        let scores = float_array(py, "scores", scores)?;
+        let shape = tasks.shape();
+        let n = shape.first().copied().unwrap_or(0);
+        let shaped = match shape.len() {
+            1 => dim == 1,
+            2 => shape[1] == dim,
+            _ => false,
+        };
+        if !shaped {
+            return Err(bad_argument(
+                py,
+                format!("tasks must have shape (N, {dim}){}, not {shape:?}", if dim == 1 { " or (N,)" } else { "" }),
+            ));
+        }
+        if scores.ndim() != 1 {
+            return Err(bad_argument(py, format!("scores must have shape (N,), not {:?}", scores.shape())));
+        }
+        if n > MAX_TASKS {
+            return Err(raise(py, Error::LengthOverCapacity));
+        }
+        let (tasks, scores) = (tasks.try_readonly()?, scores.try_readonly()?);
+        let (coords, scores) = (tasks.as_array(), scores.as_array());
+        let mut points: [Point; MAX_TASKS] = [[0.0; 2]; MAX_TASKS];
+        for (i, point) in points[..n].iter_mut().enumerate() {
+            for (k, c) in point[..dim].iter_mut().enumerate() {
+                *c = if shape.len() == 1 { coords[[i]] } else { coords[[i, k]] };
+            }
+        }
+        let scores: Vec<f64> = scores.iter().copied().collect();
+        self.core.record(epoch, &points[..n], &scores).map_err(|e| raise(py, e))
+    }
+
+    /// Approach I's regions in force: a dict of m1, m2, expansions and tau_mean.
+    /// CallOrderError (kind no_regions) before epoch 0 is recorded or for a
+    /// strategy without regions.
+    fn regions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let regions = self.core.regions().map_err(|e| raise(py, e))?;
+        let tau_mean = self.core.tau_mean().map_err(|e| raise(py, e))?;
+        let d = PyDict::new(py);
+        d.set_item("m1", regions.m1)?;
+        d.set_item("m2", regions.m2)?;
+        d.set_item("expansions", regions.expansions)?;
+        d.set_item("tau_mean", tau_mean)?;
+        Ok(d)
+    }
+
+    /// The region ("easy", "middle" or "difficult") a task lies in now.
+    fn region_of(&self, py: Python<'_>, task: &Bound<'_, PyAny>) -> PyResult<&'static str> {
+        let array = float_array(py, "task", task)?;
+        let dim = self.dim();
+        let readonly = array.try_readonly()?;
+        let values: Vec<f64> = readonly.as_array().iter().copied().collect();
+        if values.len() != dim {
+            return Err(bad_argument(py, format!("task must have {dim} coordinate(s), not {}", values.len())));
+        }
+        let mut point = [0.0; 2];
+        point[..dim].copy_from_slice(&values);
+        Ok(name_of(&REGIONS, Some(self.core.region_of(point))))
+    }
+
+    /// Per-bin f, the epoch-weighted score filled by the spline: shape `bins`.
+    fn f<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_bin(py, self.core.f())
+    }
+
+    /// Per-bin f̄, f min-max normalised: shape `bins`.
+    fn f_bar<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_bin(py, self.core.f_bar())
+    }
+
+    /// The distribution over bins of a prioritised draw from `region`
+    /// ("all", "easy", "middle" or "difficult"): shape `bins`, summing to 1
+    /// (or all 0 for a region of zero measure).
+    #[pyo3(signature = (region="all"))]
+    fn p<'py>(&self, py: Python<'py>, region: &str) -> PyResult<Bound<'py, PyAny>> {
+        let region = REGIONS.iter().find(|(n, _)| *n == region).map(|&(_, r)| r).ok_or_else(|| raise(py, Error::InvalidRegion))?;
+        let mut out = vec![0.0; self.core.space().bin_count()];
+        self.core.probabilities(region, &mut out).map_err(|e| raise(py, e))?;
+        self.per_bin(py, &out)
+    }
+
+    /// The difficulty of each bin's centre: shape `bins`.
+    fn bin_difficulty<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let space = self.core.space();
+        let values: Vec<f64> = (0..space.bin_count()).map(|b| space.bin_difficulty(b)).collect();
+        self.per_bin(py, &values)
+    }
+
+    /// The engine's snapshot (SPEC §6): `Engine.restore(engine.save())` continues bit for bit.
+    fn save<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let mut buffer = [0u8; MAX_SNAPSHOT_LEN];
+        let n = self.core.save(&mut buffer).map_err(|e| raise(py, e))?;
+        Ok(PyBytes::new(py, &buffer[..n]))
+    }
+
+    /// An engine from a snapshot of `save`; SnapshotError if it is not a valid one.
+    #[staticmethod]
+    fn restore(py: Python<'_>, snapshot: &[u8]) -> PyResult<Self> {
+        let mut core = Box::new(Core::PLACEHOLDER);
+        core.restore_in_place(snapshot).map_err(|e| raise(py, e))?;
+        Ok(Engine::from_core(core))
+    }
+
+    /// Pickling goes through the snapshot.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let restore = py.get_type::<Engine>().getattr("restore")?;
+        Ok((restore, (self.save(py)?,)))
+    }
+
+    fn __copy__(&self) -> Self {
+        Engine::from_core(self.core.clone())
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        Engine::from_core(self.core.clone())
+    }
+
+    /// Equal engines draw the same tasks from here on.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Engine>().is_ok_and(|o| *o.borrow().core == *self.core)
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.core.config();
+        format!(
+            "Engine(kind={:?}, strategy={:?}, tau_min={:?}, tau_max={:?}, tasks_per_epoch={}, n_epoch={}, seed={}; epoch {}{})",
+            name_of(&KINDS, c.kind),
+            name_of(&STRATEGIES, c.strategy),
+            c.tau_min,
+            c.tau_max,
+            c.tasks_per_epoch,
+            c.n_epoch,
+            c.seed,
+            self.core.epoch(),
+            if self.core.awaiting_record() { ", awaiting its record" } else { "" }
+        )
+    }
+}
+
+/// The engine's capacities and version, as the C header states them.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<Engine>()?;
+    m.add("EngineError", py.get_type::<EngineError>())?;
+    m.add("ConfigError", py.get_type::<ConfigError>())?;
+    m.add("CallOrderError", py.get_type::<CallOrderError>())?;
+    m.add("InvalidInputError", py.get_type::<InvalidInputError>())?;
+    m.add("SnapshotError", py.get_type::<SnapshotError>())?;
+    m.add("MAX_TASKS", MAX_TASKS)?;
+    m.add("MAX_BINS_PER_AXIS", rmrl_gts_core::MAX_BINS_PER_AXIS)?;
+    m.add("MAX_SNAPSHOT_LEN", MAX_SNAPSHOT_LEN)?;
+    m.add("SNAPSHOT_VERSION", rmrl_gts_core::SNAPSHOT_VERSION)?;
+    m.add("VERSION", rmrl_gts_core::VERSION)?;
+    Ok(())
+}
