@@ -16,3 +16,6 @@ pip install -r python/requirements-test.txt
 pip install --no-build-isolation --force-reinstall --no-deps ./python
 cargo build --locked --release -p rmrl-gts-ffi --quiet
 RMRL_GTS_LIB="$root/target/release/librmrl_gts.so" "$venv/bin/python" -m pytest -q python/tests "$@"
+# The stub matches the module, and the package and its example type-check strictly.
+(cd target && "$root/$venv/bin/python" -m mypy.stubtest rmrl_gts._native)
+(cd python && "$root/$venv/bin/python" -m mypy --strict rmrl_gts examples)

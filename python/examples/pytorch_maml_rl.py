@@ -22,19 +22,21 @@ without torch or gym.
 """
 
 import argparse
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 import rmrl_gts
 
 
-def stand_in_post_adaptation_returns(tasks, episodes, rng):
+def stand_in_post_adaptation_returns(tasks: list[dict[str, Any]], episodes: int, rng: np.random.Generator) -> npt.NDArray[np.float64]:
     """Each task's valid-episode returns, shape (tasks, episodes): what get_returns(valid_episodes) gives."""
     v = np.array([task["velocity"] for task in tasks])
     return -30.0 * np.abs(v - 0.8)[:, None] + rng.normal(0.0, 1.0, (len(tasks), episodes))
 
 
-def main(epochs=20, seed=0):
+def main(epochs: int = 20, seed: int = 0) -> rmrl_gts.CurriculumTaskSampler:
     curriculum = rmrl_gts.CurriculumTaskSampler(tau_max=3.0, tasks_per_epoch=40, n_epoch=epochs, seed=seed)
     rng = np.random.default_rng(seed)
     for _ in range(epochs):

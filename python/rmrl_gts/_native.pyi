@@ -1,14 +1,28 @@
 """Types of the native module (python/src/lib.rs)."""
 
-from typing import Any, Literal, TypedDict
+from typing import Any, Literal, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
 
-SpaceKind = Literal["one_sided_1d", "symmetric_1d", "symmetric_2d"]
-StrategyName = Literal["uniform", "approach1", "approach2", "rmrl_gts"]
-WeightModeName = Literal["paper", "weighted_mean"]
-RegionName = Literal["all", "easy", "middle", "difficult"]
+__all__ = [
+    "CallOrderError",
+    "ConfigError",
+    "Engine",
+    "EngineError",
+    "InvalidInputError",
+    "MAX_BINS_PER_AXIS",
+    "MAX_SNAPSHOT_LEN",
+    "MAX_TASKS",
+    "SNAPSHOT_VERSION",
+    "SnapshotError",
+    "VERSION",
+]
+
+_SpaceKind = Literal["one_sided_1d", "symmetric_1d", "symmetric_2d"]
+_StrategyName = Literal["uniform", "approach1", "approach2", "rmrl_gts"]
+_WeightModeName = Literal["paper", "weighted_mean"]
+_RegionName = Literal["all", "easy", "middle", "difficult"]
 
 MAX_TASKS: int
 MAX_BINS_PER_AXIS: int
@@ -27,10 +41,10 @@ class CallOrderError(EngineError): ...
 class InvalidInputError(EngineError): ...
 class SnapshotError(EngineError): ...
 
-class Config(TypedDict):
-    kind: SpaceKind
-    strategy: StrategyName
-    weight_mode: WeightModeName
+class _Config(TypedDict):
+    kind: _SpaceKind
+    strategy: _StrategyName
+    weight_mode: _WeightModeName
     tau_min: float
     tau_max: float
     bin_width: float
@@ -40,21 +54,22 @@ class Config(TypedDict):
     n_interval: int
     seed: int
 
-class Regions(TypedDict):
+class _Regions(TypedDict):
     m1: float
     m2: float
     expansions: int
     tau_mean: float
 
+@final
 class Engine:
     """The curriculum engine: next_tasks(e), then record(e, ...), for e = 0, 1, 2, ..."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
-        kind: SpaceKind | None = None,
-        strategy: StrategyName | None = None,
-        weight_mode: WeightModeName | None = None,
+        kind: _SpaceKind | None = None,
+        strategy: _StrategyName | None = None,
+        weight_mode: _WeightModeName | None = None,
         tau_min: float | None = None,
         tau_max: float | None = None,
         bin_width: float | None = None,
@@ -63,9 +78,9 @@ class Engine:
         n_epoch: int | None = None,
         n_interval: int | None = None,
         seed: int | None = None,
-    ) -> None: ...
+    ) -> Engine: ...
     @property
-    def config(self) -> Config: ...
+    def config(self) -> _Config: ...
     @property
     def epoch(self) -> int: ...
     @property
@@ -78,11 +93,11 @@ class Engine:
     @property
     def tasks(self) -> npt.NDArray[np.float64]: ...
     def record(self, epoch: int, tasks: npt.ArrayLike, scores: npt.ArrayLike) -> None: ...
-    def regions(self) -> Regions: ...
+    def regions(self) -> _Regions: ...
     def region_of(self, task: npt.ArrayLike) -> Literal["easy", "middle", "difficult"]: ...
     def f(self) -> npt.NDArray[np.float64]: ...
     def f_bar(self) -> npt.NDArray[np.float64]: ...
-    def p(self, region: RegionName = "all") -> npt.NDArray[np.float64]: ...
+    def p(self, region: _RegionName = "all") -> npt.NDArray[np.float64]: ...
     def bin_difficulty(self) -> npt.NDArray[np.float64]: ...
     def save(self) -> bytes: ...
     @staticmethod
@@ -90,4 +105,4 @@ class Engine:
     def __reduce__(self) -> tuple[Any, tuple[bytes]]: ...
     def __copy__(self) -> Engine: ...
     def __deepcopy__(self, memo: Any) -> Engine: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
