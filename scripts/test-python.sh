@@ -2,7 +2,8 @@
 # Builds and installs the Python package `rmrl_gts` into a virtual environment
 # (target/python-venv) with `pip install ./python`, then runs its tests:
 # against the C ABI through ctypes (librmrl_gts.so, built here), hypothesis
-# property tests, the pytorch-maml-rl adapter and the README's example.
+# property tests, the pytorch-maml-rl adapter, the README's example, and Ray
+# campaigns on a local 2-CPU Ray instance against the trainer binary (built here).
 # Usage: scripts/test-python.sh [pytest arguments]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -14,8 +15,9 @@ pip() { "$venv/bin/python" -m pip --disable-pip-version-check -q "$@"; }
 pip install -r python/requirements-test.txt
 # The build dependency (maturin) is installed above: no isolated build env to fetch.
 pip install --no-build-isolation --force-reinstall --no-deps ./python
-cargo build --locked --release -p rmrl-gts-ffi --quiet
-RMRL_GTS_LIB="$root/target/release/librmrl_gts.so" "$venv/bin/python" -m pytest -q python/tests "$@"
+cargo build --locked --release -p rmrl-gts-ffi -p rmrl-gts-trainer --quiet
+export RMRL_GTS_LIB="$root/target/release/librmrl_gts.so" RMRL_GTS_BIN="$root/target/release/rmrl-gts"
+"$venv/bin/python" -m pytest -q python/tests "$@"
 # The stub matches the module, and the package and its example type-check strictly.
 (cd target && "$root/$venv/bin/python" -m mypy.stubtest rmrl_gts._native)
 (cd python && "$root/$venv/bin/python" -m mypy --strict rmrl_gts examples)

@@ -24,7 +24,7 @@ use crate::trainer::EpochRecord;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rmrl_gts_core::Space;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -46,6 +46,28 @@ pub struct CampaignArgs {
     /// Train and evaluate only the arms of stages 0 to this one (default: every stage).
     #[arg(long)]
     pub last_stage: Option<u32>,
+    /// Print the plan's runs as JSON (name, stage, folder, epochs done and in all,
+    /// state) for a scheduler that runs them elsewhere; train nothing.
+    #[arg(long, conflicts_with_all = ["status", "report_only", "run"])]
+    pub list: bool,
+    /// Train (or resume) and evaluate this one run, ARM/seedK, and aggregate nothing:
+    /// what a scheduler's task does (`python -m rmrl_gts.campaign`).
+    #[arg(long, conflicts_with_all = ["status", "report_only"])]
+    pub run: Option<String>,
+}
+
+/// One run as `--list` prints it.
+#[derive(Serialize)]
+struct Listed<'a> {
+    name: String,
+    arm: &'a str,
+    seed: u64,
+    stage: u32,
+    dir: &'a Path,
+    epochs: u32,
+    epochs_done: u32,
+    /// "training" (unfinished or not started), "trained" or "evaluated".
+    state: &'static str,
 }
 
 /// A plan file.
@@ -303,6 +325,34 @@ pub fn run(args: &CampaignArgs) -> CliResult<()> {
     let found = runs.iter().map(|r| progress(r, &plan)).collect::<CliResult<Vec<_>>>()?;
     if args.status {
         print!("{}", status(&plan, &runs, &found)?);
+        return Ok(());
+    }
+    if args.list {
+        let listed: Vec<Listed> = runs
+            .iter()
+            .zip(&found)
+            .map(|(r, &p)| Listed {
+                name: r.name(&plan),
+                arm: &plan.arms[r.arm].name,
+                seed: r.config.seed,
+                stage: plan.arms[r.arm].stage,
+                dir: &r.dir,
+                epochs: r.config.epochs,
+                epochs_done: epochs_done(p, &r.config),
+                state: match p {
+                    Progress::Training(_) => "training",
+                    Progress::Trained => "trained",
+                    Progress::Evaluated => "evaluated",
+                },
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&listed).map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    if let Some(name) = &args.run {
+        let index = runs.iter().position(|r| r.name(&plan) == *name).ok_or_else(|| format!("the plan has no run {name:?} (ARM/seedK)"))?;
+        train_and_evaluate(&plan, &[&runs[index]], &found[index..=index])?;
+        println!("run {name} trained and evaluated in {}", runs[index].dir.display());
         return Ok(());
     }
     fs::create_dir_all(&args.out).map_err(io(&args.out))?;

@@ -196,8 +196,9 @@ fn check_resume_options(args: &TrainArgs, run: &RunConfig) -> CliResult<()> {
 /// the old file or the new one whole: a temporary file in the same folder,
 /// fsync, rename over the target, fsync of the folder.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
+    // Named by process, so concurrent writers of one file (tasks of one campaign) never share it.
     let mut temporary = path.as_os_str().to_owned();
-    temporary.push(".tmp");
+    temporary.push(format!(".{}.tmp", std::process::id()));
     let temporary = PathBuf::from(temporary);
     let mut file = fs::File::create(&temporary).map_err(io(&temporary))?;
     file.write_all(bytes).map_err(io(&temporary))?;

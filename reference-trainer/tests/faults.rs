@@ -66,7 +66,11 @@ fn a_run_killed_inside_any_write_resumes_to_the_same_end() {
         if !run(c).success() {
             killed += 1;
         }
-        if dir.join("checkpoint.json.tmp").exists() {
+        let temporary = std::fs::read_dir(&dir).unwrap().any(|e| {
+            let name = e.unwrap().file_name().into_string().unwrap();
+            name.starts_with("checkpoint.json.") && name.ends_with(".tmp")
+        });
+        if temporary {
             // Killed between the temporary file's creation and its rename: the
             // checkpoint in force must still be whole.
             inside_checkpoint += 1;
