@@ -99,13 +99,13 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_INVALID_BOX = 13,
   // bin width must lie in [1e-60, 1e60] and be at least 1e-9 of the box's largest coordinate
   RMRL_GTS_ERR_INVALID_BIN_WIDTH = 14,
-  // box / bin width gives more bins per axis than MAX_BINS_PER_AXIS
+  // box / bin width gives more bins than the engine holds (at most MAX_BINS_PER_AXIS per axis)
   RMRL_GTS_ERR_TOO_MANY_BINS = 15,
   // delta must lie in [0, 1]
   RMRL_GTS_ERR_INVALID_DELTA = 16,
   // tasks per epoch must be at least 1
   RMRL_GTS_ERR_INVALID_TASK_COUNT = 17,
-  // tasks per epoch is above MAX_TASKS
+  // tasks per epoch is above the engine's task capacity (at most MAX_TASKS)
   RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY = 18,
   // n_epoch must be at least 1
   RMRL_GTS_ERR_INVALID_EPOCH_COUNT = 19,
@@ -119,7 +119,7 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_LENGTH_MISMATCH = 23,
   // record needs at least one task
   RMRL_GTS_ERR_EMPTY_RECORD = 24,
-  // more tasks than MAX_TASKS
+  // more tasks than the engine's task capacity
   RMRL_GTS_ERR_LENGTH_OVER_CAPACITY = 25,
   // a score is NaN or infinite
   RMRL_GTS_ERR_NON_FINITE_SCORE = 26,
@@ -148,7 +148,8 @@ typedef int32_t RmrlGtsStatus;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
-// An engine. Opaque: made by `rmrl_gts_new` or `rmrl_gts_init`.
+// An engine. Opaque: made by `rmrl_gts_new` or `rmrl_gts_init`, in the
+// memory its configuration needs (`rmrl_gts_engine_size_for`).
 typedef struct RmrlGtsEngine RmrlGtsEngine;
 
 // The engine's configuration. Integer fields take the `RMRL_GTS_SPACE_*`,
@@ -211,15 +212,26 @@ const char *rmrl_gts_status_str(int32_t status);
 // `out` must be NULL or valid for a write of `RmrlGtsConfig`.
 RmrlGtsStatus rmrl_gts_config_default(struct RmrlGtsConfig *out);
 
-// Bytes of caller memory `rmrl_gts_init` needs.
+// Bytes of caller memory that `rmrl_gts_init` needs for any config (the
+// largest engine); `rmrl_gts_engine_size_for` gives what one config needs.
 size_t rmrl_gts_engine_size(void);
+
+// Bytes of caller memory that `rmrl_gts_init` needs for `config`: the
+// smallest engine whose capacities hold it (about 7 KB for any 1D config,
+// 62 KB for 2D up to 40 × 40 bins, 150 KB beyond).
+//
+// # Safety
+// `config` NULL or valid for a read; `size` NULL or valid for a write.
+RmrlGtsStatus rmrl_gts_engine_size_for(const struct RmrlGtsConfig *config, size_t *size);
 
 // Alignment of the memory `rmrl_gts_init` needs.
 size_t rmrl_gts_engine_align(void);
 
-// Builds an engine inside caller memory of at least `rmrl_gts_engine_size()`
-// bytes aligned to `rmrl_gts_engine_align()`. No allocation; the engine
-// needs no release (do not pass it to `rmrl_gts_free`, which would ignore it).
+// Builds an engine inside caller memory of at least
+// `rmrl_gts_engine_size_for(config)` bytes aligned to `rmrl_gts_engine_align()`.
+// No allocation; the engine needs no release (do not pass it to
+// `rmrl_gts_free`, which would ignore it). The engine holds the configs of
+// its size: `rmrl_gts_restore` of a snapshot it cannot hold is refused.
 //
 // # Safety
 // `memory` must be NULL or valid for writes of `size` bytes; `config` NULL or
@@ -229,7 +241,7 @@ RmrlGtsStatus rmrl_gts_init(void *memory,
                             const struct RmrlGtsConfig *config,
                             struct RmrlGtsEngine **out);
 
-// Builds an engine on the heap; release it with `rmrl_gts_free`.
+// Builds an engine on the heap, of the size its config needs; release it with `rmrl_gts_free`.
 //
 // # Safety
 // `config` NULL or valid; `out` NULL or valid for a write of one pointer.

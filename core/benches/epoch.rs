@@ -1,11 +1,12 @@
-//! One full engine epoch: record 40 scores, rebuild f, f̄ and p, draw 40 tasks.
-//! Paper 1D setting (30 bins) and a 2D 60 × 60 grid. Before timing, a counting
+//! One full engine epoch: record 40 scores, rebuild f and p, draw 40 tasks.
+//! Paper 1D setting (30 bins), in the engine that holds every config and in
+//! one sized to it (`EngineOf<30, 40>`), and a 2D 60 × 60 grid. Before timing, a counting
 //! allocator proves the epoch allocates nothing.
 //!
 //! Run: cargo bench -p rmrl-gts-core --bench epoch
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rmrl_gts_core::{Config, Engine, Point, Strategy};
+use rmrl_gts_core::{Config, EngineOf, Point, Strategy};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -28,15 +29,15 @@ static GLOBAL: Counting = Counting;
 
 /// An engine mid-curriculum (long N_epoch keeps T_middle in play) and a
 /// scratch copy of its current tasks.
-struct Bench {
-    engine: Box<Engine>,
+struct Bench<const B: usize, const T: usize> {
+    engine: Box<EngineOf<B, T>>,
     tasks: [Point; 40],
     scores: [f64; 40],
 }
 
-impl Bench {
+impl<const B: usize, const T: usize> Bench<B, T> {
     fn new(config: Config) -> Self {
-        let mut b = Bench { engine: Box::new(Engine::new(config).unwrap()), tasks: [[0.0; 2]; 40], scores: [0.0; 40] };
+        let mut b = Bench { engine: Box::new(EngineOf::new(config).unwrap()), tasks: [[0.0; 2]; 40], scores: [0.0; 40] };
         b.draw();
         for _ in 0..10 {
             b.epoch();
@@ -60,24 +61,33 @@ impl Bench {
     }
 }
 
-fn configs() -> [(&'static str, Config); 2] {
-    let one_d = Config { n_epoch: 1_000_000, ..Config::paper_velocity() };
-    let two_d = Config { n_epoch: 1_000_000, tasks_per_epoch: 40, strategy: Strategy::RmrlGts, ..Config::paper_navigation(3.0) };
-    [("epoch_1d_30_bins", one_d), ("epoch_2d_60x60_bins", two_d)]
+fn one_d() -> Config {
+    Config { n_epoch: 1_000_000, ..Config::paper_velocity() }
+}
+
+fn two_d() -> Config {
+    Config { n_epoch: 1_000_000, tasks_per_epoch: 40, strategy: Strategy::RmrlGts, ..Config::paper_navigation(3.0) }
+}
+
+/// Checks that `config`'s epochs allocate nothing, then times them.
+fn time<const B: usize, const T: usize>(c: &mut Criterion, name: &str, config: Config) {
+    let mut bench = Bench::<B, T>::new(config);
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..1000 {
+        bench.epoch();
+    }
+    let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    println!("{name}: {allocations} allocations in 1000 epochs");
+    assert_eq!(allocations, 0, "{name} allocated");
+    c.bench_function(name, |b| b.iter(|| black_box(&mut bench).epoch()));
 }
 
 fn epoch(c: &mut Criterion) {
-    for (name, config) in configs() {
-        let mut bench = Bench::new(config);
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        for _ in 0..1000 {
-            bench.epoch();
-        }
-        let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
-        println!("{name}: {allocations} allocations in 1000 epochs");
-        assert_eq!(allocations, 0, "{name} allocated");
-        c.bench_function(name, |b| b.iter(|| black_box(&mut bench).epoch()));
-    }
+    const ALL_BINS: usize = rmrl_gts_core::MAX_BINS;
+    const ALL_TASKS: usize = rmrl_gts_core::MAX_TASKS;
+    time::<ALL_BINS, ALL_TASKS>(c, "epoch_1d_30_bins", one_d());
+    time::<30, 40>(c, "epoch_1d_30_bins_sized", one_d());
+    time::<ALL_BINS, ALL_TASKS>(c, "epoch_2d_60x60_bins", two_d());
 }
 
 criterion_group!(benches, epoch);

@@ -3,17 +3,24 @@
 use crate::pool::{Cover, DrawKey, Part, Shape, Weighting};
 use crate::rng::Pcg32;
 use crate::schedule::{Region, Regions, Schedule};
-use crate::scores::ScoreTable;
+use crate::scores::{ScoreTable, normalised};
 use crate::space::Space;
-use crate::{Config, Error, MAX_SCORE, MAX_TASKS, Point, SpaceKind, Strategy};
+use crate::{Config, Error, MAX_BINS, MAX_SCORE, MAX_TASKS, Point, SpaceKind, Strategy};
 use heapless::Vec;
 
 /// The curriculum engine. A plain value of fixed size: no heap, no handles.
 ///
 /// Calls go `next_tasks(0)`, `record(0, …)`, `next_tasks(1)`, … A refused
 /// call returns its [`Error`] and leaves the engine exactly as it was.
+///
+/// `BINS` and `TASKS` are its capacities: the bins of the largest box it can
+/// hold and the most tasks per epoch. The state grows with them (about 36
+/// bytes per bin and 16 per task), so an engine sized to its problem is small:
+/// the paper's 1D setting (30 bins, 40 tasks) fits [`Engine1D`] in under 8 KB.
+/// [`Engine`] holds every configuration. A config beyond the capacities is
+/// refused with [`Error::TooManyBins`] or [`Error::TaskCountOverCapacity`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct Engine {
+pub struct EngineOf<const BINS: usize, const TASKS: usize> {
     pub(crate) config: Config,
     pub(crate) space: Space,
     pub(crate) rng: Pcg32,
@@ -21,38 +28,71 @@ pub struct Engine {
     pub(crate) epoch: u32,
     pub(crate) awaiting_record: bool,
     pub(crate) schedule: Option<Schedule>,
-    pub(crate) table: ScoreTable,
-    pub(crate) tasks: Vec<Point, MAX_TASKS>,
+    pub(crate) table: ScoreTable<BINS>,
+    pub(crate) tasks: Vec<Point, TASKS>,
 }
 
-impl Engine {
+/// The engine that holds every configuration: up to 64 × 64 bins and
+/// [`MAX_TASKS`] tasks per epoch (about 150 KB).
+pub type Engine = EngineOf<MAX_BINS, MAX_TASKS>;
+
+/// An engine for any 1D configuration (at most 64 bins) with up to
+/// [`MAX_TASKS`] tasks per epoch, in under 8 KB.
+pub type Engine1D = EngineOf<{ crate::MAX_BINS_PER_AXIS }, MAX_TASKS>;
+
+/// The smallest configuration there is (one bin, one task): the state
+/// [`EngineOf::PLACEHOLDER`] holds, valid at every capacity.
+const PLACEHOLDER_CONFIG: Config = Config { tau_max: 0.1, tasks_per_epoch: 1, ..Config::paper_velocity() };
+
+impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
+    /// Checked where an engine of these capacities is built: within the
+    /// global capacities, whose fit to bin indices (u16) and draw keys pool.rs asserts.
+    pub(crate) const CAPACITIES: () = {
+        assert!(BINS >= 1 && TASKS >= 1, "an engine holds at least one bin and one task");
+        assert!(BINS <= MAX_BINS && TASKS <= MAX_TASKS, "capacities above MAX_BINS or MAX_TASKS");
+    };
+
     /// A fresh engine, ready for `next_tasks(0)`.
     pub fn new(config: Config) -> Result<Self, Error> {
-        let mut engine = Engine::PLACEHOLDER;
+        let mut engine = Self::PLACEHOLDER;
         engine.reset(config)?;
         Ok(engine)
     }
 
-    /// `Engine::new(Config::paper_velocity())` as a constant: what engines are
-    /// made from in place ([`Engine::reset`], [`Engine::restore_in_place`]). A
-    /// binding can copy it into memory of its own (from a static into caller
-    /// memory or a fresh allocation) with no engine-sized value on the stack;
-    /// the engine holds no resources, so a bitwise copy is a valid engine.
-    pub const PLACEHOLDER: Engine = Engine {
-        config: Config::paper_velocity(),
-        space: Space { kind: SpaceKind::OneSided1D, lo: 0.0, hi: 3.0, width: 0.1, per_axis: 30 },
+    /// A fresh engine of the smallest configuration (one bin, one task), as a
+    /// constant: what engines are made from in place ([`EngineOf::reset`],
+    /// [`EngineOf::restore_in_place`]). A binding can copy it into memory of
+    /// its own (from a static into caller memory or a fresh allocation) with
+    /// no engine-sized value on the stack; the engine holds no resources, so a
+    /// bitwise copy is a valid engine.
+    pub const PLACEHOLDER: Self = EngineOf {
+        config: PLACEHOLDER_CONFIG,
+        space: Space { kind: SpaceKind::OneSided1D, lo: 0.0, hi: 0.1, width: 0.1, per_axis: 1 },
         rng: Pcg32::from_seed_u64(0),
         epoch: 0,
         awaiting_record: false,
         schedule: None,
-        table: ScoreTable::fresh_uniform(30),
+        table: ScoreTable::fresh_uniform(1),
         tasks: Vec::new(),
     };
+
+    /// Whether `config` fits these capacities (after [`Config::validate`]).
+    pub fn check_capacity(config: &Config) -> Result<(), Error> {
+        config.validate()?;
+        if Space::new(config).bin_count() > BINS {
+            return Err(Error::TooManyBins);
+        }
+        if config.tasks_per_epoch as usize > TASKS {
+            return Err(Error::TaskCountOverCapacity);
+        }
+        Ok(())
+    }
 
     /// Makes this engine a fresh one of `config`, in place: no engine-sized
     /// temporary, so it fits a small stack. A refused config changes nothing.
     pub fn reset(&mut self, config: Config) -> Result<(), Error> {
-        config.validate()?;
+        let () = Self::CAPACITIES;
+        Self::check_capacity(&config)?;
         let space = Space::new(&config);
         self.config = config;
         self.space = space;
@@ -124,7 +164,7 @@ impl Engine {
         if tasks.is_empty() {
             return Err(Error::EmptyRecord);
         }
-        if tasks.len() > MAX_TASKS {
+        if tasks.len() > TASKS {
             return Err(Error::LengthOverCapacity);
         }
         if !scores.iter().all(|s| s.is_finite()) {
@@ -137,7 +177,7 @@ impl Engine {
             return Err(Error::TaskOutsideBox);
         }
         // Checked before anything is written: each task adds one to its bin's count.
-        let mut bins = [0u16; MAX_TASKS];
+        let mut bins = [0u16; TASKS];
         let room = u32::MAX - tasks.len() as u32;
         for (bin, &task) in bins.iter_mut().zip(tasks) {
             *bin = self.space.bin_of(task) as u16;
@@ -185,9 +225,12 @@ impl Engine {
         &self.table.f[..self.space.bin_count()]
     }
 
-    /// Per-bin f̄, the min-max normalised f.
-    pub fn f_bar(&self) -> &[f64] {
-        &self.table.f_bar[..self.space.bin_count()]
+    /// Per-bin f̄, the min-max normalised f, into `out` (computed from f:
+    /// the engine keeps no f̄). Returns the number of bins written.
+    pub fn f_bar(&self, out: &mut [f64]) -> Result<usize, Error> {
+        let n = self.space.bin_count();
+        normalised(&self.table.f[..n], out.get_mut(..n).ok_or(Error::BufferTooSmall)?);
+        Ok(n)
     }
 
     /// The distribution over bins of a prioritised draw from `region` (`None`:
@@ -219,7 +262,7 @@ impl Engine {
         if epoch == 0 && self.config.strategy.starts_with_grid() {
             for j in 0..n {
                 let pushed = self.tasks.push(self.space.grid_point(j, n));
-                debug_assert!(pushed.is_ok(), "Config::validate keeps N within MAX_TASKS");
+                debug_assert!(pushed.is_ok(), "check_capacity keeps N within TASKS");
             }
             return;
         }
@@ -230,18 +273,18 @@ impl Engine {
             cover.lay(&self.space, Shape::of(&self.space, regions, part), &self.table.p);
         }
         let covers = &all_covers[..parts.len()];
-        let mut pools = [Pool { part: 0, weighting: Weighting::Area }; MAX_TASKS];
+        let mut pools = [Pool { part: 0, weighting: Weighting::Area }; TASKS];
         let pools = &mut pools[..n];
         self.assign_pools(covers, pools);
         // One sort of keys groups each pool's draws in increasing order, so a single
         // sweep per pool places all of them.
-        let mut keys: Vec<DrawKey, MAX_TASKS> = Vec::new();
+        let mut keys: Vec<DrawKey, TASKS> = Vec::new();
         for (slot, pool) in pools.iter().enumerate() {
             let pushed = keys.push(DrawKey::new(pool.index(), self.rng.next_bits53(), slot));
-            debug_assert!(pushed.is_ok(), "one key per slot, n ≤ MAX_TASKS");
+            debug_assert!(pushed.is_ok(), "one key per slot, n ≤ TASKS");
         }
         keys.sort_unstable();
-        let mut bins = [0u16; MAX_TASKS];
+        let mut bins = [0u16; TASKS];
         for run in keys.chunk_by(|a, b| a.pool() == b.pool()) {
             let pool = pools[run[0].slot()];
             let cover = &covers[pool.part as usize];
@@ -250,7 +293,7 @@ impl Engine {
         for (&bin, pool) in bins[..n].iter().zip(pools.iter()) {
             let task = covers[pool.part as usize].point_in(&self.space, bin as usize, &mut self.rng);
             let pushed = self.tasks.push(task);
-            debug_assert!(pushed.is_ok(), "n ≤ MAX_TASKS");
+            debug_assert!(pushed.is_ok(), "n ≤ TASKS");
         }
     }
 
@@ -267,7 +310,7 @@ impl Engine {
     }
 
     /// Which part and weighting each of the epoch's draws uses (SPEC §3's
-    /// quotas); `covers` are the parts of [`Engine::parts`].
+    /// quotas); `covers` are the parts of [`EngineOf::parts`].
     fn assign_pools(&mut self, covers: &[Cover], pools: &mut [Pool]) {
         let n = pools.len();
         let delta = self.config.delta;

@@ -39,14 +39,15 @@ errors! {
     /// The bin width is outside \[[`crate::MIN_BIN_WIDTH`], [`crate::MAX_BIN_WIDTH`]\], or below
     /// 1e-9 of the box's largest coordinate (its edges would not be resolvable).
     InvalidBinWidth => c"bin width must lie in [1e-60, 1e60] and be at least 1e-9 of the box's largest coordinate",
-    /// The box holds more bins per axis than the compile-time capacity.
-    TooManyBins => c"box / bin width gives more bins per axis than MAX_BINS_PER_AXIS",
+    /// The box holds more bins than the engine's capacity (at most
+    /// [`crate::MAX_BINS_PER_AXIS`] per axis for any engine).
+    TooManyBins => c"box / bin width gives more bins than the engine holds (at most MAX_BINS_PER_AXIS per axis)",
     /// δ is not in \[0, 1\].
     InvalidDelta => c"delta must lie in [0, 1]",
     /// The number of tasks per epoch is zero.
     InvalidTaskCount => c"tasks per epoch must be at least 1",
-    /// The number of tasks per epoch is above the compile-time capacity.
-    TaskCountOverCapacity => c"tasks per epoch is above MAX_TASKS",
+    /// The number of tasks per epoch is above the engine's task capacity (at most [`crate::MAX_TASKS`]).
+    TaskCountOverCapacity => c"tasks per epoch is above the engine's task capacity (at most MAX_TASKS)",
     /// N_epoch is zero.
     InvalidEpochCount => c"n_epoch must be at least 1",
     /// n_interval is zero.
@@ -59,8 +60,8 @@ errors! {
     LengthMismatch => c"tasks and scores differ in length",
     /// `record` was given no task.
     EmptyRecord => c"record needs at least one task",
-    /// `record` was given more tasks than the capacity.
-    LengthOverCapacity => c"more tasks than MAX_TASKS",
+    /// `record` was given more tasks than the engine's task capacity.
+    LengthOverCapacity => c"more tasks than the engine's task capacity",
     /// A score is NaN or infinite.
     NonFiniteScore => c"a score is NaN or infinite",
     /// A task is not finite or lies outside the box.

@@ -6,7 +6,10 @@
 //! is how the agent scored on them".
 //!
 //! `#![no_std]` and allocation-free: the whole state is one fixed-size
-//! [`Engine`] value whose capacities are the constants below.
+//! [`EngineOf`] value whose capacities (bins, tasks per epoch) are its type's,
+//! so an engine is sized to its problem: `EngineOf<30, 40>`, the paper's 1D
+//! setting, is under 2 KB; [`Engine1D`] holds any 1D config in under 7 KB;
+//! [`Engine`] holds every config, up to the constants below, in about 150 KB.
 //!
 //! ```
 //! use rmrl_gts_core::{Config, Engine};
@@ -41,7 +44,7 @@ mod space;
 pub mod spline;
 
 pub use config::{Config, SpaceKind, Strategy, WeightMode};
-pub use engine::Engine;
+pub use engine::{Engine, Engine1D, EngineOf};
 pub use error::Error;
 pub use rng::Pcg32;
 pub use schedule::{Region, Regions, Schedule};
@@ -51,11 +54,11 @@ pub use space::Space;
 /// A task: one coordinate in 1D spaces (the second is 0), two in 2D.
 pub type Point = [f64; 2];
 
-/// Bins per axis the engine can hold.
+/// Bins per axis any engine can hold.
 pub const MAX_BINS_PER_AXIS: usize = 64;
-/// Bins in all (a full 2D grid).
+/// Bins in all (a full 2D grid): the largest bin capacity.
 pub const MAX_BINS: usize = MAX_BINS_PER_AXIS * MAX_BINS_PER_AXIS;
-/// Tasks per epoch the engine can hold.
+/// Tasks per epoch any engine can hold: the largest task capacity.
 pub const MAX_TASKS: usize = 256;
 /// The arithmetic envelope (see [`Engine`]): with scores of magnitude at most
 /// `MAX_SCORE`, bin widths in [`MIN_BIN_WIDTH`, `MAX_BIN_WIDTH`] and the box

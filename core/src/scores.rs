@@ -2,23 +2,23 @@
 
 use crate::space::Space;
 use crate::spline::{Knots, fill_line};
-use crate::{MAX_BINS, MAX_BINS_PER_AXIS, WeightMode};
+use crate::{MAX_BINS_PER_AXIS, WeightMode};
 
-/// Per-bin accumulators (the state) and what is derived from them (f, f̄, p).
+/// Per-bin accumulators (the state) and what is derived from them (f and p;
+/// f̄ is computed from f when asked, see [`normalised`]), for up to `BINS` bins.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct ScoreTable {
+pub(crate) struct ScoreTable<const BINS: usize> {
     /// Σ c_i·R over the bin's records.
-    pub(crate) weighted_sums: [f64; MAX_BINS],
+    pub(crate) weighted_sums: [f64; BINS],
     /// Σ c_i over the bin's records.
-    pub(crate) weight_totals: [f64; MAX_BINS],
+    pub(crate) weight_totals: [f64; BINS],
     /// n: the bin's record count.
-    pub(crate) counts: [u32; MAX_BINS],
-    pub(crate) f: [f64; MAX_BINS],
-    pub(crate) f_bar: [f64; MAX_BINS],
-    pub(crate) p: [f64; MAX_BINS],
+    pub(crate) counts: [u32; BINS],
+    pub(crate) f: [f64; BINS],
+    pub(crate) p: [f64; BINS],
 }
 
-impl ScoreTable {
+impl<const BINS: usize> ScoreTable<BINS> {
     /// A table with no records (the engine resets its own in place).
     #[cfg(test)]
     pub(crate) fn new(space: &Space, mode: WeightMode) -> Self {
@@ -28,14 +28,8 @@ impl ScoreTable {
     }
 
     /// No records and nothing derived yet (p is filled by the first rebuild).
-    pub(crate) const EMPTY: ScoreTable = ScoreTable {
-        weighted_sums: [0.0; MAX_BINS],
-        weight_totals: [0.0; MAX_BINS],
-        counts: [0; MAX_BINS],
-        f: [0.0; MAX_BINS],
-        f_bar: [0.0; MAX_BINS],
-        p: [0.0; MAX_BINS],
-    };
+    pub(crate) const EMPTY: Self =
+        ScoreTable { weighted_sums: [0.0; BINS], weight_totals: [0.0; BINS], counts: [0; BINS], f: [0.0; BINS], p: [0.0; BINS] };
 
     /// The accumulators of every bin from `bins` (sum, weight, count), in
     /// place, then f, f̄ and p rebuilt. Bins past the space are zeroed.
@@ -48,15 +42,15 @@ impl ScoreTable {
     }
 
     fn reset_accumulators(&mut self) {
-        for values in [&mut self.weighted_sums, &mut self.weight_totals, &mut self.f, &mut self.f_bar, &mut self.p] {
+        for values in [&mut self.weighted_sums, &mut self.weight_totals, &mut self.f, &mut self.p] {
             values.fill(0.0);
         }
         self.counts.fill(0);
     }
 
-    /// A table with no records over `bins` bins, as `rebuild` leaves it: f and
-    /// f̄ zero, p uniform. A const fn, for [`crate::Engine::PLACEHOLDER`].
-    pub(crate) const fn fresh_uniform(bins: usize) -> ScoreTable {
+    /// A table with no records over `bins` bins, as `rebuild` leaves it: f
+    /// zero, p uniform. A const fn, for [`crate::EngineOf::PLACEHOLDER`].
+    pub(crate) const fn fresh_uniform(bins: usize) -> Self {
         let mut table = ScoreTable::EMPTY;
         let mut b = 0;
         while b < bins {
@@ -81,7 +75,7 @@ impl ScoreTable {
         self.counts[b] += 1;
     }
 
-    /// Recomputes f, f̄ and p from the accumulators.
+    /// Recomputes f and p from the accumulators.
     pub(crate) fn rebuild(&mut self, space: &Space, mode: WeightMode) {
         let n = space.bin_count();
         for b in 0..n {
@@ -95,25 +89,30 @@ impl ScoreTable {
         self.normalise(n);
     }
 
-    /// f̄ = (f − min f) / (max f − min f), dividing so that the maximum's f̄ is
-    /// exactly 1 (its p exactly 0); f̄ = 0 everywhere when the range is within
-    /// [`FLAT_RANGE`] of the scale of f, so rounding noise is never stretched
-    /// into a full [0, 1] range (SPEC §5). p = (1 − f̄) / Σ(1 − f̄).
+    /// p = (1 − f̄) / Σ(1 − f̄), with f̄ written into p first: no f̄ array is kept.
     fn normalise(&mut self, n: usize) {
-        let f = &self.f[..n];
-        let (lo, hi) = f.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        let range = hi - lo;
-        let flat = range.is_nan() || range <= FLAT_RANGE * lo.abs().max(hi.abs()).max(1.0);
-        for (f_bar, f) in self.f_bar[..n].iter_mut().zip(&self.f[..n]) {
-            // f ≤ hi and rounding is monotone, so the quotient never exceeds 1.
-            *f_bar = if flat { 0.0 } else { (f - lo) / range };
-        }
+        normalised(&self.f[..n], &mut self.p[..n]);
         // Σ(1 − f̄) ≥ 1: the bin holding the minimum contributes 1.
-        let mass: f64 = self.f_bar[..n].iter().map(|v| 1.0 - v).sum();
+        let mass: f64 = self.p[..n].iter().map(|v| 1.0 - v).sum();
         let inv_mass = 1.0 / mass;
-        for (p, f_bar) in self.p[..n].iter_mut().zip(&self.f_bar[..n]) {
-            *p = (1.0 - f_bar) * inv_mass;
+        for p in &mut self.p[..n] {
+            *p = (1.0 - *p) * inv_mass;
         }
+    }
+}
+
+/// f̄ = (f − min f) / (max f − min f) into `out` (as long as `f`), dividing so
+/// that the maximum's f̄ is exactly 1 (its p exactly 0); f̄ = 0 everywhere when
+/// the range is within [`FLAT_RANGE`] of the scale of f, so rounding noise is
+/// never stretched into a full [0, 1] range (SPEC §5). The one place f̄ is
+/// computed: for p in `rebuild`, and for [`crate::EngineOf::f_bar`].
+pub(crate) fn normalised(f: &[f64], out: &mut [f64]) {
+    let (lo, hi) = f.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let range = hi - lo;
+    let flat = range.is_nan() || range <= FLAT_RANGE * lo.abs().max(hi.abs()).max(1.0);
+    for (f_bar, f) in out.iter_mut().zip(f) {
+        // f ≤ hi and rounding is monotone, so the quotient never exceeds 1.
+        *f_bar = if flat { 0.0 } else { (f - lo) / range };
     }
 }
 
@@ -169,7 +168,15 @@ fn fill(space: &Space, f: &mut [f64], counts: &[u32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Config;
+    use crate::{Config, MAX_BINS};
+
+    type Table = ScoreTable<MAX_BINS>;
+
+    fn f_bar<const N: usize>(t: &Table) -> [f64; N] {
+        let mut out = [0.0; N];
+        normalised(&t.f[..N], &mut out);
+        out
+    }
 
     fn velocity_space() -> Space {
         Space::new(&Config::paper_velocity())
@@ -179,7 +186,7 @@ mod tests {
     fn paper_mode_divides_the_epoch_weighted_sum_by_the_record_count() {
         // Bin 3 gets R = −10 at epoch 0 and R = −4 at epoch 2: f = (0·(−10) + 2·(−4)) / 2 = −4.
         let s = velocity_space();
-        let mut t = ScoreTable::new(&s, WeightMode::Paper);
+        let mut t = Table::new(&s, WeightMode::Paper);
         t.add(WeightMode::Paper, 3, 0, -10.0);
         t.add(WeightMode::Paper, 3, 2, -4.0);
         t.rebuild(&s, WeightMode::Paper);
@@ -191,7 +198,7 @@ mod tests {
         // c = 1 and 3: f = (1·(−10) + 3·(−4)) / 4 = −5.5.
         let s = velocity_space();
         let mode = WeightMode::WeightedMean;
-        let mut t = ScoreTable::new(&s, mode);
+        let mut t = Table::new(&s, mode);
         t.add(mode, 3, 0, -10.0);
         t.add(mode, 3, 2, -4.0);
         t.rebuild(&s, mode);
@@ -204,12 +211,12 @@ mod tests {
         // 1 − f̄ = 1, .75, .5, 0 with sum 2.25.
         let s = Space::new(&Config { tau_max: 0.4, ..Config::paper_velocity() });
         let mode = WeightMode::WeightedMean;
-        let mut t = ScoreTable::new(&s, mode);
+        let mut t = Table::new(&s, mode);
         for (b, r) in [0.0, 1.0, 2.0, 4.0].into_iter().enumerate() {
             t.add(mode, b, 0, r);
         }
         t.rebuild(&s, mode);
-        assert_eq!(&t.f_bar[..4], &[0.0, 0.25, 0.5, 1.0]);
+        assert_eq!(f_bar::<4>(&t), [0.0, 0.25, 0.5, 1.0]);
         let expected = [1.0 / 2.25, 0.75 / 2.25, 0.5 / 2.25, 0.0];
         for (p, e) in t.p[..4].iter().zip(expected) {
             assert!((p - e).abs() < 1e-15);
@@ -219,9 +226,9 @@ mod tests {
     #[test]
     fn no_record_or_equal_scores_give_uniform_probabilities() {
         let s = velocity_space();
-        let t = ScoreTable::new(&s, WeightMode::Paper);
+        let t = Table::new(&s, WeightMode::Paper);
         assert!(t.p[..30].iter().all(|&p| (p - 1.0 / 30.0).abs() < 1e-15));
-        assert!(t.f_bar[..30].iter().all(|&v| v == 0.0));
+        assert!(f_bar::<30>(&t).iter().all(|&v| v == 0.0));
     }
 
     #[test]
@@ -229,7 +236,7 @@ mod tests {
         // Records on a line f = −x at bins 5, 10, 20: inside, the line; outside, held.
         let s = velocity_space();
         let mode = WeightMode::WeightedMean;
-        let mut t = ScoreTable::new(&s, mode);
+        let mut t = Table::new(&s, mode);
         for b in [5, 10, 20] {
             t.add(mode, b, 0, -s.centre(b)[0]);
         }
@@ -248,7 +255,7 @@ mod tests {
         // through rows 2 and 7 and is held constant outside them.
         let s = Space::new(&Config::paper_navigation(0.5));
         let mode = WeightMode::WeightedMean;
-        let mut t = ScoreTable::new(&s, mode);
+        let mut t = Table::new(&s, mode);
         let plane = |p: [f64; 2]| p[0] + 2.0 * p[1];
         for (iy, ix) in [(2, 1), (2, 6), (7, 0), (7, 4), (7, 9)] {
             let b = iy * 10 + ix;

@@ -3,7 +3,7 @@
 //! Little-endian, versioned, closed by an FNV-1a checksum. Only true state is
 //! stored; f, f̄ and p are rebuilt from the accumulators on restore.
 
-use crate::engine::Engine;
+use crate::engine::EngineOf;
 use crate::rng::Pcg32;
 use crate::schedule::Schedule;
 use crate::space::Space;
@@ -22,7 +22,11 @@ const BIN_LEN: usize = 8 + 8 + 4;
 const CHECKSUM_LEN: usize = 8;
 
 /// The largest snapshot any engine writes.
-pub const MAX_SNAPSHOT_LEN: usize = HEADER_LEN + MAX_TASKS * TASK_LEN + 4 + MAX_BINS * BIN_LEN + CHECKSUM_LEN;
+pub const MAX_SNAPSHOT_LEN: usize = snapshot_len(MAX_TASKS, MAX_BINS);
+
+const fn snapshot_len(tasks: usize, bins: usize) -> usize {
+    HEADER_LEN + tasks * TASK_LEN + 4 + bins * BIN_LEN + CHECKSUM_LEN
+}
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
@@ -86,10 +90,13 @@ impl Reader<'_> {
     }
 }
 
-impl Engine {
+impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
+    /// The largest snapshot an engine of these capacities writes.
+    pub const MAX_SNAPSHOT_LEN: usize = snapshot_len(TASKS, BINS);
+
     /// The length of this engine's snapshot now.
     pub fn snapshot_len(&self) -> usize {
-        HEADER_LEN + self.tasks.len() * TASK_LEN + 4 + self.space.bin_count() * BIN_LEN + CHECKSUM_LEN
+        snapshot_len(self.tasks.len(), self.space.bin_count())
     }
 
     /// Writes the snapshot into `out`; returns its length.
@@ -136,19 +143,23 @@ impl Engine {
         Ok(len)
     }
 
-    /// Rebuilds an engine from a snapshot written by [`Engine::save`].
-    /// Everything is checked before anything is built.
-    pub fn restore(bytes: &[u8]) -> Result<Engine, Error> {
-        let mut engine = Engine::PLACEHOLDER;
+    /// Rebuilds an engine from a snapshot written by [`EngineOf::save`] (of
+    /// any capacities). Everything is checked before anything is built.
+    pub fn restore(bytes: &[u8]) -> Result<Self, Error> {
+        let mut engine = Self::PLACEHOLDER;
         engine.restore_in_place(bytes)?;
         Ok(engine)
     }
 
     /// Replaces this engine's whole state by a snapshot's, in place: the
     /// snapshot is checked whole first, so a refused one changes nothing, and
-    /// no engine-sized temporary is made, so it fits a small stack.
+    /// no engine-sized temporary is made, so it fits a small stack. A valid
+    /// snapshot of a configuration beyond this engine's capacities is refused
+    /// with [`Error::TooManyBins`] or [`Error::TaskCountOverCapacity`].
     pub fn restore_in_place(&mut self, bytes: &[u8]) -> Result<(), Error> {
+        let () = Self::CAPACITIES;
         let checked = Checked::read(bytes)?;
+        Self::check_capacity(&checked.config)?;
         // From here on nothing can fail.
         let Checked { config, rng, epoch, awaiting_record, schedule, tasks, bins } = checked;
         let space = Space::new(&config);
@@ -161,7 +172,7 @@ impl Engine {
         }
         self.table.load(&space, config.weight_mode, bins.chunks_exact(BIN_LEN).map(|b| (f64_at(b, 0), f64_at(b, 8), u32_at(b, 16))));
         // The envelope (lib.rs) keeps every reachable state finite; the checks above admit no other.
-        debug_assert!(self.f().iter().chain(self.f_bar()).all(|x| x.is_finite()));
+        debug_assert!(self.f().iter().chain(&self.table.p[..space.bin_count()]).all(|x| x.is_finite()));
         Ok(())
     }
 }

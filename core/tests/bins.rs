@@ -71,7 +71,7 @@ fn the_epoch_zero_navigation_grid_lands_in_the_bins_a_person_expects() {
 
 fn assert_uniform_p(e: &Engine, what: &str) {
     let n = e.space().bin_count();
-    assert!(e.f_bar().iter().all(|&v| v == 0.0), "{what}: f̄ {:?}", e.f_bar());
+    assert!(f_bar(e).iter().all(|&v| v == 0.0), "{what}: f̄ {:?}", f_bar(e));
     let mut p = vec![0.0; n];
     e.probabilities(None, &mut p).unwrap();
     assert!(p.iter().all(|&x| x == p[0]), "{what}: p {p:?}");
@@ -116,8 +116,8 @@ fn the_maximum_normalises_to_exactly_one_and_its_p_to_zero() {
     let tasks: Vec<[f64; 2]> = (0..30).map(|b| e.space().centre(b)).collect();
     let scores: Vec<f64> = (0..30).map(|k| k as f64 / 3.0).collect();
     e.record(0, &tasks, &scores).unwrap();
-    assert_eq!(e.f_bar()[29], 1.0);
-    assert_eq!(e.f_bar()[0], 0.0);
+    assert_eq!(f_bar(&e)[29], 1.0);
+    assert_eq!(f_bar(&e)[0], 0.0);
     let mut p = vec![0.0; 30];
     e.probabilities(None, &mut p).unwrap();
     assert_eq!(p[29], 0.0);

@@ -4,8 +4,8 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rmrl_gts_core::{
-    Config, Engine, Error, MAX_BIN_WIDTH, MAX_BINS_PER_AXIS, MAX_COORDINATE, MAX_SCORE, MAX_TASKS, MIN_BIN_WIDTH, Point, Region,
-    SNAPSHOT_VERSION, SpaceKind, Strategy, WeightMode,
+    Config, Engine, Engine1D, EngineOf, Error, MAX_BIN_WIDTH, MAX_BINS_PER_AXIS, MAX_COORDINATE, MAX_SCORE, MAX_TASKS, MIN_BIN_WIDTH,
+    Point, Region, SNAPSHOT_VERSION, SpaceKind, Strategy, WeightMode,
 };
 
 #[test]
@@ -38,7 +38,11 @@ fn invalid_configs_each_have_their_own_error() {
 }
 
 /// Asserts that `call` fails with `expected` and leaves the engine's bytes unchanged.
-fn refused(engine: &mut Engine, expected: Error, call: impl FnOnce(&mut Engine) -> Result<(), Error>) {
+fn refused<const B: usize, const T: usize>(
+    engine: &mut EngineOf<B, T>,
+    expected: Error,
+    call: impl FnOnce(&mut EngineOf<B, T>) -> Result<(), Error>,
+) {
     let before = snapshot(engine);
     assert_eq!(call(engine), Err(expected));
     assert_eq!(snapshot(engine), before, "{expected:?} changed the state");
@@ -167,8 +171,8 @@ proptest! {
                 prop_assert!(sum == 0.0 || (sum - 1.0).abs() < 1e-9, "region {:?} sums to {}", region, sum);
                 prop_assert!(!occupied || sum > 0.0, "region {:?} holds a bin centre but no mass", region);
             }
-            prop_assert!(e.f().iter().chain(e.f_bar()).all(|x| x.is_finite()));
-            prop_assert!(e.f_bar().iter().all(|x| (0.0..=1.0).contains(x)));
+            prop_assert!(e.f().iter().chain(&f_bar(&e)).all(|x| x.is_finite()));
+            prop_assert!(f_bar(&e).iter().all(|x| (0.0..=1.0).contains(x)));
         }
     }
 
@@ -246,7 +250,7 @@ fn every_state_inside_the_envelope_stays_finite_and_restores() {
                 e.record(epoch, &tasks, &scores).unwrap();
                 let mut p = vec![0.0; e.space().bin_count()];
                 e.probabilities(None, &mut p).unwrap();
-                assert!(e.f().iter().chain(e.f_bar()).chain(&p).all(|x| x.is_finite()), "{config:?} {mode:?} epoch {epoch}");
+                assert!(e.f().iter().chain(&f_bar(&e)).chain(&p).all(|x| x.is_finite()), "{config:?} {mode:?} epoch {epoch}");
             }
             assert_eq!(Engine::restore(&snapshot(&e)).unwrap(), e);
         }
@@ -317,7 +321,8 @@ fn engines_are_made_and_restored_in_place() {
     run(&mut e, 3, synthetic_score);
     e.reset(config).unwrap();
     assert_eq!(e, engine(config));
-    assert_eq!(Engine::PLACEHOLDER, engine(Config::paper_velocity()), "the placeholder is a fresh engine");
+    let smallest = Config { tau_max: 0.1, tasks_per_epoch: 1, ..Config::paper_velocity() };
+    assert_eq!(Engine::PLACEHOLDER, engine(smallest), "the placeholder is the fresh engine of the smallest config");
     let mut from_placeholder = Engine::PLACEHOLDER;
     from_placeholder.reset(config).unwrap();
     assert_eq!(from_placeholder, e);
@@ -378,7 +383,7 @@ fn resealed_mutations_of_snapshots_are_refused_or_restore_to_working_engines() {
             Ok(mut e) => {
                 accepted += 1;
                 assert_eq!(snapshot(&e), bytes, "round {round}: a restored state saves to other bytes");
-                assert!(e.f().iter().chain(e.f_bar()).all(|x| x.is_finite()), "round {round}");
+                assert!(e.f().iter().chain(&f_bar(&e)).all(|x| x.is_finite()), "round {round}");
                 if !e.awaiting_record() {
                     let epoch = e.epoch();
                     let tasks = e.next_tasks(epoch).unwrap().to_vec();
@@ -394,4 +399,75 @@ fn resealed_mutations_of_snapshots_are_refused_or_restore_to_working_engines() {
     }
     // Both outcomes occur: the mutations reach past the checksum and are not all fatal.
     assert!(accepted > 1000 && refused_count > 1000, "{accepted} accepted, {refused_count} refused");
+}
+
+#[test]
+fn engines_sized_to_their_problem_draw_what_the_largest_draws() {
+    // Same config, same records: the same tasks and snapshots whatever the capacities.
+    type Paper1D = EngineOf<30, 40>;
+    type Navigation2 = EngineOf<1600, 20>;
+    for strategy in [Strategy::Uniform, Strategy::Approach1, Strategy::Approach2, Strategy::RmrlGts] {
+        let velocity = Config { strategy, seed: 9, n_epoch: 30, ..Config::paper_velocity() };
+        let navigation = Config { strategy, seed: 9, n_epoch: 30, ..Config::paper_navigation(2.0) };
+        same_draws(&mut Paper1D::new(velocity).unwrap(), &mut engine(velocity));
+        same_draws(&mut Engine1D::new(velocity).unwrap(), &mut engine(velocity));
+        same_draws(&mut Navigation2::new(navigation).unwrap(), &mut engine(navigation));
+    }
+}
+
+fn same_draws<const B: usize, const T: usize>(small: &mut EngineOf<B, T>, large: &mut Engine) {
+    for epoch in 0..40 {
+        let tasks = small.next_tasks(epoch).unwrap().to_vec();
+        assert_eq!(tasks, large.next_tasks(epoch).unwrap(), "epoch {epoch}");
+        let scores: Vec<f64> = tasks.iter().map(|&t| synthetic_score(small, t)).collect();
+        small.record(epoch, &tasks, &scores).unwrap();
+        large.record(epoch, &tasks, &scores).unwrap();
+        assert_eq!(small.f(), large.f());
+    }
+    let (mut a, mut b) = (vec![0u8; small.snapshot_len()], vec![0u8; large.snapshot_len()]);
+    small.save(&mut a).unwrap();
+    large.save(&mut b).unwrap();
+    assert_eq!(a, b, "the snapshot does not depend on the capacities");
+    assert!(a.len() <= EngineOf::<B, T>::MAX_SNAPSHOT_LEN);
+    assert_eq!(&EngineOf::<B, T>::restore(&b).unwrap(), small);
+}
+
+#[test]
+fn a_config_or_snapshot_beyond_an_engines_capacities_is_refused_without_change() {
+    type Paper1D = EngineOf<30, 40>;
+    let paper = Config::paper_velocity();
+    assert_eq!(Paper1D::new(Config { tau_max: 3.1, ..paper }), Err(Error::TooManyBins), "31 bins");
+    assert_eq!(Paper1D::new(Config { tasks_per_epoch: 41, ..paper }), Err(Error::TaskCountOverCapacity));
+    let mut e = Paper1D::new(paper).unwrap();
+    run_small(&mut e, 3);
+    refused(&mut e, Error::TooManyBins, |e| e.reset(Config::paper_navigation(0.5)));
+    let tasks = e.next_tasks(3).unwrap().to_vec();
+    let many: Vec<Point> = tasks.iter().chain(&tasks).copied().take(41).collect();
+    refused(&mut e, Error::LengthOverCapacity, |e| e.record(3, &many, &[0.0; 41]));
+    let mut bigger = engine(Config { tau_max: 3.5, ..paper });
+    run(&mut bigger, 2, synthetic_score);
+    refused(&mut e, Error::TooManyBins, |e| e.restore_in_place(&snapshot(&bigger)));
+}
+
+fn run_small<const B: usize, const T: usize>(e: &mut EngineOf<B, T>, epochs: u32) {
+    for epoch in 0..epochs {
+        let tasks = e.next_tasks(epoch).unwrap().to_vec();
+        let scores: Vec<f64> = tasks.iter().map(|&t| synthetic_score(e, t)).collect();
+        e.record(epoch, &tasks, &scores).unwrap();
+    }
+}
+
+#[test]
+fn the_state_is_sized_to_the_problem() {
+    // The targets: the paper's 1D setting in 8 KB, 2D navigation at L = 2 in 64 KB.
+    let sizes = [
+        ("EngineOf<30, 40> (paper 1D)", std::mem::size_of::<EngineOf<30, 40>>(), 8 * 1024),
+        ("Engine1D (any 1D config, 256 tasks)", std::mem::size_of::<Engine1D>(), 8 * 1024),
+        ("EngineOf<1600, 20> (2D navigation, L = 2)", std::mem::size_of::<EngineOf<1600, 20>>(), 64 * 1024),
+        ("Engine (any config)", std::mem::size_of::<Engine>(), 152 * 1024),
+    ];
+    for (what, size, most) in sizes {
+        println!("{what}: {size} bytes");
+        assert!(size <= most, "{what}: {size} bytes, more than {most}");
+    }
 }

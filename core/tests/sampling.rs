@@ -474,7 +474,7 @@ fn a_region_without_p_mass_is_drawn_uniformly_over_its_measure() {
         .collect();
     let r = engines[0].regions().unwrap();
     assert!((r.m1 - 1.5).abs() < 1e-12 && (r.m2 - 1.875).abs() < 1e-12);
-    assert!(engines[0].f_bar()[15..].iter().all(|&v| v == 1.0));
+    assert!(f_bar(&engines[0])[15..].iter().all(|&v| v == 1.0));
     let mut expected = vec![0.0; 30];
     expected[15..19].copy_from_slice(&[0.1 / 0.375, 0.1 / 0.375, 0.1 / 0.375, 0.075 / 0.375]);
     let reported = probabilities(&engines[0], Some(Region::Middle));

@@ -8,8 +8,10 @@
 //! a time.
 //!
 //! Two ways to make an engine: `rmrl_gts_new` / `rmrl_gts_free` (heap), or
-//! `rmrl_gts_engine_size` / `rmrl_gts_engine_align` / `rmrl_gts_init` into
-//! caller memory (no allocation anywhere; nothing to release).
+//! `rmrl_gts_engine_size_for` / `rmrl_gts_engine_align` / `rmrl_gts_init` into
+//! caller memory (no allocation anywhere; nothing to release). Either way the
+//! engine takes the memory its configuration needs: one of three sizes, the
+//! smallest whose capacities hold the config (see `Tier`).
 
 #![deny(missing_docs)]
 #![warn(clippy::undocumented_unsafe_blocks)]
@@ -17,7 +19,7 @@
 use core::ffi::{CStr, c_char, c_void};
 use core::mem::{align_of, size_of};
 use core::slice;
-use rmrl_gts_core::{Config, Engine, Error, Region, SpaceKind, Strategy, WeightMode};
+use rmrl_gts_core::{Config, Engine, Engine1D, EngineOf, Error, MAX_TASKS, Point, Region, Regions, Space, SpaceKind, Strategy, WeightMode};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// The status every entry point returns: `RMRL_GTS_OK` (0) or the reason the
@@ -45,13 +47,13 @@ pub enum RmrlGtsStatus {
     RMRL_GTS_ERR_INVALID_BOX = 13,
     /// bin width must lie in [1e-60, 1e60] and be at least 1e-9 of the box's largest coordinate
     RMRL_GTS_ERR_INVALID_BIN_WIDTH = 14,
-    /// box / bin width gives more bins per axis than MAX_BINS_PER_AXIS
+    /// box / bin width gives more bins than the engine holds (at most MAX_BINS_PER_AXIS per axis)
     RMRL_GTS_ERR_TOO_MANY_BINS = 15,
     /// delta must lie in [0, 1]
     RMRL_GTS_ERR_INVALID_DELTA = 16,
     /// tasks per epoch must be at least 1
     RMRL_GTS_ERR_INVALID_TASK_COUNT = 17,
-    /// tasks per epoch is above MAX_TASKS
+    /// tasks per epoch is above the engine's task capacity (at most MAX_TASKS)
     RMRL_GTS_ERR_TASK_COUNT_OVER_CAPACITY = 18,
     /// n_epoch must be at least 1
     RMRL_GTS_ERR_INVALID_EPOCH_COUNT = 19,
@@ -65,7 +67,7 @@ pub enum RmrlGtsStatus {
     RMRL_GTS_ERR_LENGTH_MISMATCH = 23,
     /// record needs at least one task
     RMRL_GTS_ERR_EMPTY_RECORD = 24,
-    /// more tasks than MAX_TASKS
+    /// more tasks than the engine's task capacity
     RMRL_GTS_ERR_LENGTH_OVER_CAPACITY = 25,
     /// a score is NaN or infinite
     RMRL_GTS_ERR_NON_FINITE_SCORE = 26,
@@ -227,34 +229,194 @@ pub struct RmrlGtsRegions {
     pub expansions: u32,
 }
 
-/// An engine. Opaque: made by `rmrl_gts_new` or `rmrl_gts_init`.
+/// An engine. Opaque: made by `rmrl_gts_new` or `rmrl_gts_init`, in the
+/// memory its configuration needs (`rmrl_gts_engine_size_for`).
 pub struct RmrlGtsEngine {
-    engine: Engine,
+    // Its memory is a `Slot` of its tier; the zero-length field makes pointers to it 8-aligned.
+    _opaque: [u64; 0],
+}
+
+/// The start of every engine's memory.
+#[repr(C)]
+struct Header {
+    /// A `Tier` code, set when the engine is built and never changed.
+    tier: u32,
     /// Made by `rmrl_gts_new`: only then does `rmrl_gts_free` release it.
     heap: bool,
 }
 
-/// What every engine is built from in place: copied into its memory, then
-/// reset to its config. No entry point makes an engine-sized value on the stack.
-static PLACEHOLDER: RmrlGtsEngine = RmrlGtsEngine { engine: Engine::PLACEHOLDER, heap: false };
-// A bitwise copy of the placeholder is a valid engine because an engine owns
+/// A header and the engine of its tier: what an engine's memory holds.
+#[repr(C)]
+struct Slot<E> {
+    header: Header,
+    engine: E,
+}
+
+/// The 2D tier: up to 40 × 40 bins (2D navigation at L = 2 with the paper's bin width), in 64 KB.
+type Engine2D = EngineOf<1600, MAX_TASKS>;
+
+/// The engine sizes the ABI builds, smallest first: an engine is built in the
+/// first whose capacities hold its config.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Tier {
+    /// Any 1D config (`Engine1D`: 64 bins), about 7 KB.
+    OneD = 1,
+    /// 2D up to 1600 bins (`Engine2D`), about 62 KB.
+    TwoD = 2,
+    /// Any config (`Engine`), about 150 KB.
+    Any = 3,
+}
+
+impl Tier {
+    const ALL: [Tier; 3] = [Tier::OneD, Tier::TwoD, Tier::Any];
+
+    /// The smallest tier holding `config` (validated).
+    fn of(config: &Config) -> Result<Tier, Error> {
+        Engine::check_capacity(config)?;
+        let fits = |tier: &Tier| match tier {
+            Tier::OneD => Engine1D::check_capacity(config).is_ok(),
+            Tier::TwoD => Engine2D::check_capacity(config).is_ok(),
+            Tier::Any => true,
+        };
+        Ok(Tier::ALL.into_iter().find(fits).unwrap_or(Tier::Any))
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Tier::OneD => size_of::<Slot<Engine1D>>(),
+            Tier::TwoD => size_of::<Slot<Engine2D>>(),
+            Tier::Any => size_of::<Slot<Engine>>(),
+        }
+    }
+
+    /// The tier a header names.
+    fn of_code(code: u32) -> Option<Tier> {
+        Tier::ALL.into_iter().find(|&t| t as u32 == code)
+    }
+}
+
+/// What every engine of a tier is built from in place: copied into its
+/// memory, then reset to its config. No entry point makes an engine-sized
+/// value on the stack.
+static PLACEHOLDER_1D: Slot<Engine1D> = Slot { header: header(Tier::OneD), engine: Engine1D::PLACEHOLDER };
+static PLACEHOLDER_2D: Slot<Engine2D> = Slot { header: header(Tier::TwoD), engine: Engine2D::PLACEHOLDER };
+static PLACEHOLDER_ANY: Slot<Engine> = Slot { header: header(Tier::Any), engine: Engine::PLACEHOLDER };
+// A bitwise copy of a placeholder is a valid engine because an engine owns
 // nothing: its only drop glue is heapless's Vec of tasks, which drops tasks,
 // and a task owns nothing either.
-const _: () = assert!(!core::mem::needs_drop::<rmrl_gts_core::Point>());
+const _: () = assert!(!core::mem::needs_drop::<Point>());
+const _: () = assert!(
+    align_of::<RmrlGtsEngine>() == 8
+        && align_of::<Slot<Engine1D>>() == 8
+        && align_of::<Slot<Engine2D>>() == 8
+        && align_of::<Slot<Engine>>() == 8
+);
 
-/// Builds an engine of `config` (already validated) in `slot`.
+const fn header(tier: Tier) -> Header {
+    Header { tier: tier as u32, heap: false }
+}
+
+/// The tier named by the header of a live engine's memory.
 ///
 /// # Safety
-/// `slot` must be non-NULL, aligned and valid for a write of `RmrlGtsEngine`.
-unsafe fn build_in(slot: *mut RmrlGtsEngine, config: Config, heap: bool) -> Outcome {
+/// `p` must be non-NULL, aligned and point to a live engine.
+unsafe fn tier_of(p: *const RmrlGtsEngine) -> Option<Tier> {
+    // SAFETY: a live engine's memory starts with its header (the contract).
+    Tier::of_code(unsafe { (*p.cast::<Header>()).tier })
+}
+
+/// Builds an engine of `config` (validated, fitting the slot's capacities) in `slot`.
+///
+/// # Safety
+/// `slot` must be non-NULL, aligned and valid for a write of `Slot<EngineOf<B, T>>`.
+unsafe fn build_in<const B: usize, const T: usize>(
+    slot: *mut Slot<EngineOf<B, T>>,
+    placeholder: &Slot<EngineOf<B, T>>,
+    config: Config,
+    heap: bool,
+) -> Outcome {
     // SAFETY: `slot` is writable (the contract) and cannot overlap the static; the
-    // copy is a valid engine that owns nothing (see PLACEHOLDER).
-    let engine = unsafe {
-        core::ptr::copy_nonoverlapping(&PLACEHOLDER, slot, 1);
+    // copy is a valid engine that owns nothing (see the placeholders).
+    let slot = unsafe {
+        core::ptr::copy_nonoverlapping(placeholder, slot, 1);
         &mut *slot
     };
-    engine.heap = heap;
-    Ok(engine.engine.reset(config)?)
+    slot.header.heap = heap;
+    Ok(slot.engine.reset(config)?)
+}
+
+/// Builds an engine of `config` in `memory`, in the slot of `tier` (which holds the config).
+///
+/// # Safety
+/// `memory` must be non-NULL, 8-aligned and valid for writes of `tier.size()` bytes.
+unsafe fn build_tier(memory: *mut RmrlGtsEngine, tier: Tier, config: Config, heap: bool) -> Outcome {
+    // SAFETY: the caller's contract covers the slot of `tier`, which each arm casts to.
+    unsafe {
+        match tier {
+            Tier::OneD => build_in(memory.cast(), &PLACEHOLDER_1D, config, heap),
+            Tier::TwoD => build_in(memory.cast(), &PLACEHOLDER_2D, config, heap),
+            Tier::Any => build_in(memory.cast(), &PLACEHOLDER_ANY, config, heap),
+        }
+    }
+}
+
+/// The calls the ABI makes on an engine of any tier.
+trait AnyEngine {
+    fn config(&self) -> &Config;
+    fn space(&self) -> &Space;
+    fn epoch(&self) -> u32;
+    fn next_tasks(&mut self, epoch: u32) -> Result<&[Point], Error>;
+    fn record(&mut self, epoch: u32, tasks: &[Point], scores: &[f64]) -> Result<(), Error>;
+    fn regions(&self) -> Result<Regions, Error>;
+    fn tau_mean(&self) -> Result<f64, Error>;
+    fn f(&self) -> &[f64];
+    fn f_bar(&self, out: &mut [f64]) -> Result<usize, Error>;
+    fn probabilities(&self, region: Option<Region>, out: &mut [f64]) -> Result<usize, Error>;
+    fn snapshot_len(&self) -> usize;
+    fn save(&self, out: &mut [u8]) -> Result<usize, Error>;
+    fn restore_in_place(&mut self, bytes: &[u8]) -> Result<(), Error>;
+}
+
+impl<const B: usize, const T: usize> AnyEngine for EngineOf<B, T> {
+    fn config(&self) -> &Config {
+        EngineOf::config(self)
+    }
+    fn space(&self) -> &Space {
+        EngineOf::space(self)
+    }
+    fn epoch(&self) -> u32 {
+        EngineOf::epoch(self)
+    }
+    fn next_tasks(&mut self, epoch: u32) -> Result<&[Point], Error> {
+        EngineOf::next_tasks(self, epoch)
+    }
+    fn record(&mut self, epoch: u32, tasks: &[Point], scores: &[f64]) -> Result<(), Error> {
+        EngineOf::record(self, epoch, tasks, scores)
+    }
+    fn regions(&self) -> Result<Regions, Error> {
+        EngineOf::regions(self)
+    }
+    fn tau_mean(&self) -> Result<f64, Error> {
+        EngineOf::tau_mean(self)
+    }
+    fn f(&self) -> &[f64] {
+        EngineOf::f(self)
+    }
+    fn f_bar(&self, out: &mut [f64]) -> Result<usize, Error> {
+        EngineOf::f_bar(self, out)
+    }
+    fn probabilities(&self, region: Option<Region>, out: &mut [f64]) -> Result<usize, Error> {
+        EngineOf::probabilities(self, region, out)
+    }
+    fn snapshot_len(&self) -> usize {
+        EngineOf::snapshot_len(self)
+    }
+    fn save(&self, out: &mut [u8]) -> Result<usize, Error> {
+        EngineOf::save(self, out)
+    }
+    fn restore_in_place(&mut self, bytes: &[u8]) -> Result<(), Error> {
+        EngineOf::restore_in_place(self, bytes)
+    }
 }
 
 type Outcome = Result<(), RmrlGtsStatus>;
@@ -285,18 +447,25 @@ fn checked_mut<T>(p: *mut T) -> Result<*mut T, RmrlGtsStatus> {
 
 /// # Safety
 /// `p` must be NULL or point to a live engine not used elsewhere during the call.
-unsafe fn engine_mut<'a>(p: *mut RmrlGtsEngine) -> Result<&'a mut Engine, RmrlGtsStatus> {
+unsafe fn engine_mut<'a>(p: *mut RmrlGtsEngine) -> Result<&'a mut dyn AnyEngine, RmrlGtsStatus> {
     let p = checked_mut(p)?;
-    // SAFETY: non-NULL and aligned (checked); live and unshared by the caller's contract.
-    Ok(unsafe { &mut (*p).engine })
+    // SAFETY: non-NULL and aligned (checked); a live engine by the caller's contract, so its
+    // memory is the slot its header's tier names, built by `build_tier`.
+    unsafe {
+        match tier_of(p) {
+            Some(Tier::OneD) => Ok(&mut (*p.cast::<Slot<Engine1D>>()).engine),
+            Some(Tier::TwoD) => Ok(&mut (*p.cast::<Slot<Engine2D>>()).engine),
+            Some(Tier::Any) => Ok(&mut (*p.cast::<Slot<Engine>>()).engine),
+            None => Err(RmrlGtsStatus::RMRL_GTS_ERR_INTERNAL),
+        }
+    }
 }
 
 /// # Safety
 /// As `engine_mut`.
-unsafe fn engine_ref<'a>(p: *const RmrlGtsEngine) -> Result<&'a Engine, RmrlGtsStatus> {
-    let p = checked(p)?;
-    // SAFETY: non-NULL and aligned (checked); live by the caller's contract.
-    Ok(unsafe { &(*p).engine })
+unsafe fn engine_ref<'a>(p: *const RmrlGtsEngine) -> Result<&'a dyn AnyEngine, RmrlGtsStatus> {
+    // SAFETY: as `engine_mut`; the reference is only read.
+    unsafe { engine_mut(p.cast_mut()).map(|e| &*e) }
 }
 
 /// Writes `value` through a checked out-pointer.
@@ -384,16 +553,34 @@ pub unsafe extern "C" fn rmrl_gts_config_default(out: *mut RmrlGtsConfig) -> Rmr
     guard(|| unsafe { put(out, config_to_c(&Config::paper_velocity())) })
 }
 
-/// Bytes of caller memory `rmrl_gts_init` needs.
+/// Bytes of caller memory that `rmrl_gts_init` needs for any config (the
+/// largest engine); `rmrl_gts_engine_size_for` gives what one config needs.
 #[unsafe(no_mangle)]
 pub extern "C" fn rmrl_gts_engine_size() -> usize {
-    size_of::<RmrlGtsEngine>()
+    Tier::Any.size()
+}
+
+/// Bytes of caller memory that `rmrl_gts_init` needs for `config`: the
+/// smallest engine whose capacities hold it (about 7 KB for any 1D config,
+/// 62 KB for 2D up to 40 × 40 bins, 150 KB beyond).
+///
+/// # Safety
+/// `config` NULL or valid for a read; `size` NULL or valid for a write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_engine_size_for(config: *const RmrlGtsConfig, size: *mut usize) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `config` is NULL or readable (this function's contract).
+        let config = unsafe { read_config(config) }?;
+        let tier = Tier::of(&config)?;
+        // SAFETY: `size` is NULL or writable (this function's contract); `put` checks NULL and alignment.
+        unsafe { put(size, tier.size()) }
+    })
 }
 
 /// Alignment of the memory `rmrl_gts_init` needs.
 #[unsafe(no_mangle)]
 pub extern "C" fn rmrl_gts_engine_align() -> usize {
-    align_of::<RmrlGtsEngine>()
+    align_of::<Slot<Engine>>()
 }
 
 /// Reads a C config through a checked pointer and validates it.
@@ -406,9 +593,11 @@ unsafe fn read_config(config: *const RmrlGtsConfig) -> Result<Config, RmrlGtsSta
     Ok(config_from_c(unsafe { &*config })?)
 }
 
-/// Builds an engine inside caller memory of at least `rmrl_gts_engine_size()`
-/// bytes aligned to `rmrl_gts_engine_align()`. No allocation; the engine
-/// needs no release (do not pass it to `rmrl_gts_free`, which would ignore it).
+/// Builds an engine inside caller memory of at least
+/// `rmrl_gts_engine_size_for(config)` bytes aligned to `rmrl_gts_engine_align()`.
+/// No allocation; the engine needs no release (do not pass it to
+/// `rmrl_gts_free`, which would ignore it). The engine holds the configs of
+/// its size: `rmrl_gts_restore` of a snapshot it cannot hold is refused.
 ///
 /// # Safety
 /// `memory` must be NULL or valid for writes of `size` bytes; `config` NULL or
@@ -425,19 +614,34 @@ pub unsafe extern "C" fn rmrl_gts_init(
         // SAFETY: `config` is NULL or readable (this function's contract).
         let config = unsafe { read_config(config) }?;
         checked_mut(out)?;
-        if size < size_of::<RmrlGtsEngine>() {
+        let tier = Tier::of(&config)?;
+        if size < tier.size() {
             return Err(Error::BufferTooSmall.into());
         }
-        // SAFETY: `slot` is non-NULL and aligned (checked) and holds `size` ≥ size_of::<RmrlGtsEngine>()
+        // SAFETY: `slot` is non-NULL and 8-aligned (checked) and holds `size` ≥ `tier.size()`
         // writable bytes by the caller's contract; `out` is NULL or writable, and `put` checks it.
         unsafe {
-            build_in(slot, config, false)?;
+            build_tier(slot, tier, config, false)?;
             put(out, slot)
         }
     })
 }
 
-/// Builds an engine on the heap; release it with `rmrl_gts_free`.
+/// A fresh heap slot for an engine of `E`.
+fn allocate<E>() -> *mut RmrlGtsEngine {
+    Box::into_raw(Box::<Slot<E>>::new_uninit()).cast()
+}
+
+/// Releases the heap slot of an engine of `E`.
+///
+/// # Safety
+/// `p` came from `allocate::<E>` and holds a built engine of `E`; it is released once.
+unsafe fn release<E>(p: *mut RmrlGtsEngine) {
+    // SAFETY: the contract: a `Box<Slot<E>>` turned into a raw pointer, live and built.
+    drop(unsafe { Box::from_raw(p.cast::<Slot<E>>()) });
+}
+
+/// Builds an engine on the heap, of the size its config needs; release it with `rmrl_gts_free`.
 ///
 /// # Safety
 /// `config` NULL or valid; `out` NULL or valid for a write of one pointer.
@@ -447,15 +651,17 @@ pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *m
         // SAFETY: `config` is NULL or readable (this function's contract).
         let config = unsafe { read_config(config) }?;
         checked_mut(out)?;
-        let mut memory = Box::<RmrlGtsEngine>::new_uninit();
-        // SAFETY: a fresh allocation of the right size and alignment; `build_in` leaves a valid
-        // engine in it (validated config: its reset cannot fail, and the placeholder is valid).
-        let engine = unsafe {
-            build_in(memory.as_mut_ptr(), config, true)?;
-            memory.assume_init()
+        let tier = Tier::of(&config)?;
+        let memory = match tier {
+            Tier::OneD => allocate::<Engine1D>(),
+            Tier::TwoD => allocate::<Engine2D>(),
+            Tier::Any => allocate::<Engine>(),
         };
+        // SAFETY: a fresh allocation of the tier's slot; `build_tier` leaves a valid engine in it
+        // (a validated config that fits the tier: its reset cannot fail).
+        unsafe { build_tier(memory, tier, config, true) }?;
         // SAFETY: `out` is non-NULL and aligned (checked) and writable by the caller's contract.
-        unsafe { put(out, Box::into_raw(engine)) }
+        unsafe { put(out, memory) }
     })
 }
 
@@ -469,10 +675,15 @@ pub unsafe extern "C" fn rmrl_gts_free(engine: *mut RmrlGtsEngine) {
     let _ = guard(|| {
         if let Ok(p) = checked_mut(engine) {
             // SAFETY: a live engine (the caller's contract); one made by `rmrl_gts_new` came from
-            // `Box::into_raw` and is released once, here.
+            // `allocate` for its header's tier and is released once, here.
             unsafe {
-                if (*p).heap {
-                    drop(Box::from_raw(p));
+                if (*p.cast::<Header>()).heap {
+                    match tier_of(p) {
+                        Some(Tier::OneD) => release::<Engine1D>(p),
+                        Some(Tier::TwoD) => release::<Engine2D>(p),
+                        Some(Tier::Any) => release::<Engine>(p),
+                        None => {}
+                    }
                 }
             }
         }
@@ -628,7 +839,7 @@ unsafe fn per_bin(
     out: *mut f64,
     capacity: usize,
     count: *mut usize,
-    fill: impl FnOnce(&Engine, &mut [f64]) -> Result<(), Error>,
+    fill: impl FnOnce(&dyn AnyEngine, &mut [f64]) -> Result<(), Error>,
 ) -> RmrlGtsStatus {
     guard(|| {
         // SAFETY: `engine` is NULL or a live engine (this function's contract).
@@ -657,7 +868,7 @@ pub unsafe extern "C" fn rmrl_gts_bin_difficulty(
     capacity: usize,
     count: *mut usize,
 ) -> RmrlGtsStatus {
-    let fill = |e: &Engine, out: &mut [f64]| {
+    let fill = |e: &dyn AnyEngine, out: &mut [f64]| {
         for (b, o) in out.iter_mut().enumerate() {
             *o = e.space().bin_difficulty(b);
         }
@@ -673,7 +884,7 @@ pub unsafe extern "C" fn rmrl_gts_bin_difficulty(
 /// See `per_bin`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> RmrlGtsStatus {
-    let fill = |e: &Engine, out: &mut [f64]| {
+    let fill = |e: &dyn AnyEngine, out: &mut [f64]| {
         out.copy_from_slice(e.f());
         Ok(())
     };
@@ -687,10 +898,7 @@ pub unsafe extern "C" fn rmrl_gts_f(engine: *const RmrlGtsEngine, out: *mut f64,
 /// See `per_bin`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_f_bar(engine: *const RmrlGtsEngine, out: *mut f64, capacity: usize, count: *mut usize) -> RmrlGtsStatus {
-    let fill = |e: &Engine, out: &mut [f64]| {
-        out.copy_from_slice(e.f_bar());
-        Ok(())
-    };
+    let fill = |e: &dyn AnyEngine, out: &mut [f64]| e.f_bar(out).map(drop);
     // SAFETY: this function's contract is `per_bin`'s.
     unsafe { per_bin(engine, out, capacity, count, fill) }
 }
@@ -711,7 +919,7 @@ pub unsafe extern "C" fn rmrl_gts_p(
     capacity: usize,
     count: *mut usize,
 ) -> RmrlGtsStatus {
-    let fill = |e: &Engine, out: &mut [f64]| {
+    let fill = |e: &dyn AnyEngine, out: &mut [f64]| {
         let region: Option<Region> = Region::from_code(region)?;
         e.probabilities(region, out).map(drop)
     };

@@ -241,3 +241,76 @@ fn every_entry_point_refuses_null_pointers() {
         rmrl_gts_free(e);
     }
 }
+
+/// The bytes `rmrl_gts_engine_size_for` asks for `c`.
+fn size_for(c: &RmrlGtsConfig) -> usize {
+    let mut size = 0;
+    assert_eq!(unsafe { rmrl_gts_engine_size_for(c, &mut size) }, RMRL_GTS_OK);
+    size
+}
+
+/// Runs `epochs` epochs on `e` with a score that falls with |x|.
+fn drive(e: *mut RmrlGtsEngine, epochs: u32, n: usize, dim: usize) {
+    let mut tasks = vec![0.0; n * dim];
+    let mut count = 0;
+    for epoch in 0..epochs {
+        unsafe {
+            assert_eq!(rmrl_gts_next_tasks(e, epoch, tasks.as_mut_ptr(), n, &mut count), RMRL_GTS_OK);
+            let scores: Vec<f64> = tasks.chunks(dim).map(|t| -10.0 * t[0].abs()).collect();
+            assert_eq!(rmrl_gts_record(e, epoch, tasks.as_ptr(), scores.as_ptr(), count), RMRL_GTS_OK);
+        }
+    }
+}
+
+#[test]
+fn each_config_gets_the_memory_it_needs_and_an_engine_holds_what_fits_it() {
+    let velocity = config(RMRL_GTS_SPACE_ONE_SIDED_1D);
+    let navigation_l2 = RmrlGtsConfig { tau_min: -2.0, tau_max: 2.0, tasks_per_epoch: 20, ..config(RMRL_GTS_SPACE_SYMMETRIC_2D) };
+    let large = config(RMRL_GTS_SPACE_SYMMETRIC_2D);
+    let sizes = [size_for(&velocity), size_for(&navigation_l2), size_for(&large)];
+    println!("engine sizes: 1D {} B, 2D L = 2 (40 x 40 bins) {} B, 2D 60 x 60 bins {} B", sizes[0], sizes[1], sizes[2]);
+    assert!(sizes[0] <= 8 * 1024 && sizes[1] <= 64 * 1024 && sizes[2] == rmrl_gts_engine_size());
+    assert!(sizes[0] < sizes[1] && sizes[1] < sizes[2]);
+    unsafe {
+        let mut size = 0;
+        assert_eq!(rmrl_gts_engine_size_for(null(), &mut size), RMRL_GTS_ERR_NULL_POINTER);
+        assert_eq!(rmrl_gts_engine_size_for(&velocity, null_mut()), RMRL_GTS_ERR_NULL_POINTER);
+        assert_eq!(rmrl_gts_engine_size_for(&RmrlGtsConfig { delta: 2.0, ..velocity }, &mut size), RMRL_GTS_ERR_INVALID_DELTA);
+    }
+    // Each config in exactly its memory; one byte less is refused. The engines draw
+    // what heap engines of the same configs draw, bit for bit.
+    for (c, dim) in [(velocity, 1), (navigation_l2, 2), (large, 2)] {
+        let size = size_for(&c);
+        let mut memory = vec![0u64; size.div_ceil(8)];
+        let base = memory.as_mut_ptr() as *mut std::ffi::c_void;
+        let (mut e, mut heap) = (null_mut(), null_mut());
+        unsafe {
+            assert_eq!(rmrl_gts_init(base, size - 1, &c, &mut e), RMRL_GTS_ERR_BUFFER_TOO_SMALL);
+            assert_eq!(rmrl_gts_init(base, size, &c, &mut e), RMRL_GTS_OK);
+            assert_eq!(rmrl_gts_new(&c, &mut heap), RMRL_GTS_OK);
+        }
+        let n = c.tasks_per_epoch as usize;
+        drive(e, 6, n, dim);
+        drive(heap, 6, n, dim);
+        assert_eq!(snapshot(e), snapshot(heap));
+        unsafe { rmrl_gts_free(heap) };
+    }
+    // A 1D engine cannot hold a 60 x 60 snapshot: refused, unchanged.
+    let (mut small, mut big) = (null_mut(), null_mut());
+    unsafe {
+        assert_eq!(rmrl_gts_new(&velocity, &mut small), RMRL_GTS_OK);
+        assert_eq!(rmrl_gts_new(&large, &mut big), RMRL_GTS_OK);
+    }
+    drive(small, 3, 12, 1);
+    drive(big, 3, 12, 2);
+    let (before, foreign) = (snapshot(small), snapshot(big));
+    unsafe {
+        assert_eq!(rmrl_gts_restore(small, foreign.as_ptr(), foreign.len()), RMRL_GTS_ERR_TOO_MANY_BINS);
+        assert_eq!(snapshot(small), before);
+        // The large engine holds the small one's snapshot.
+        assert_eq!(rmrl_gts_restore(big, before.as_ptr(), before.len()), RMRL_GTS_OK);
+        assert_eq!(snapshot(big), before);
+        rmrl_gts_free(small);
+        rmrl_gts_free(big);
+    }
+}

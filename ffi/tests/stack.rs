@@ -1,7 +1,7 @@
 //! Every entry point fits a small stack: a whole engine life (both ways of
 //! making one, every query, save and restore) on a thread whose entire stack
-//! is 32 KiB, for 1D and 2D spaces and every strategy. The engine is 184 KB:
-//! built or restored as a value on the stack, it overflowed a 512 KiB thread.
+//! is 32 KiB, for 1D and 2D spaces and every strategy. The largest engine is
+//! 150 KB (184 KB once): built or restored as a value on the stack, it overflowed a 512 KiB thread.
 //! Run in the test profile and, by scripts/test-all.sh, in the dev profile.
 
 use rmrl_gts::RmrlGtsStatus::{self, *};
@@ -15,11 +15,12 @@ fn ok(status: RmrlGtsStatus, what: &str) {
 }
 
 /// One engine life through the ABI, `epochs` epochs long.
-fn life(kind: i32, strategy: i32, in_caller_memory: bool, epochs: u32) {
+/// `tau_max` 3 makes a 2D box of 60 × 60 bins (the largest engine), 2 one of 40 × 40 (the 2D one).
+fn life(kind: i32, strategy: i32, in_caller_memory: bool, epochs: u32, tau_max: f64) {
     let mut c = RmrlGtsConfig::default();
     unsafe {
         ok(rmrl_gts_config_default(&mut c), "config");
-        (c.space_kind, c.strategy, c.n_epoch) = (kind, strategy, 8);
+        (c.space_kind, c.strategy, c.n_epoch, c.tau_max) = (kind, strategy, 8, tau_max);
         if kind != RMRL_GTS_SPACE_ONE_SIDED_1D {
             c.tau_min = -c.tau_max;
         }
@@ -27,7 +28,9 @@ fn life(kind: i32, strategy: i32, in_caller_memory: bool, epochs: u32) {
         let mut e = null_mut();
         if in_caller_memory {
             assert!(rmrl_gts_engine_align() <= 8);
-            memory.resize(rmrl_gts_engine_size().div_ceil(8), 0);
+            let mut size = 0;
+            ok(rmrl_gts_engine_size_for(&c, &mut size), "engine_size_for");
+            memory.resize(size.div_ceil(8), 0);
             ok(rmrl_gts_init(memory.as_mut_ptr().cast(), memory.len() * 8, &c, &mut e), "init");
         } else {
             ok(rmrl_gts_new(&c, &mut e), "new");
@@ -64,11 +67,21 @@ fn life(kind: i32, strategy: i32, in_caller_memory: bool, epochs: u32) {
 
 #[test]
 fn a_whole_engine_life_fits_a_32_kib_thread() {
-    for kind in [RMRL_GTS_SPACE_ONE_SIDED_1D, RMRL_GTS_SPACE_SYMMETRIC_1D, RMRL_GTS_SPACE_SYMMETRIC_2D] {
+    let spaces = [
+        (RMRL_GTS_SPACE_ONE_SIDED_1D, 3.0),
+        (RMRL_GTS_SPACE_SYMMETRIC_1D, 3.0),
+        (RMRL_GTS_SPACE_SYMMETRIC_2D, 2.0),
+        (RMRL_GTS_SPACE_SYMMETRIC_2D, 3.0),
+    ];
+    for (kind, tau_max) in spaces {
         for strategy in 0..4 {
             for in_caller_memory in [false, true] {
-                let thread = std::thread::Builder::new().stack_size(STACK).spawn(move || life(kind, strategy, in_caller_memory, 6));
-                thread.unwrap().join().unwrap_or_else(|_| panic!("kind {kind}, strategy {strategy}, caller memory {in_caller_memory}"));
+                let thread =
+                    std::thread::Builder::new().stack_size(STACK).spawn(move || life(kind, strategy, in_caller_memory, 6, tau_max));
+                thread
+                    .unwrap()
+                    .join()
+                    .unwrap_or_else(|_| panic!("kind {kind}, box {tau_max}, strategy {strategy}, caller memory {in_caller_memory}"));
             }
         }
     }

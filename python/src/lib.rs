@@ -135,7 +135,7 @@ fn float_array<'py>(py: Python<'py>, what: &str, value: &Bound<'py, PyAny>) -> P
 /// changes nothing.
 #[pyclass(module = "rmrl_gts._native", name = "Engine")]
 pub struct Engine {
-    /// Boxed: the engine is a fixed-capacity value of some 180 KB.
+    /// Boxed: the engine that holds every config is a value of some 150 KB.
     core: Box<Core>,
 }
 
@@ -342,7 +342,9 @@ impl Engine {
 
     /// Per-bin f̄, f min-max normalised: shape `bins`.
     fn f_bar<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.per_bin(py, self.core.f_bar())
+        let mut out = vec![0.0; self.core.space().bin_count()];
+        self.core.f_bar(&mut out).map_err(|e| raise(py, e))?;
+        self.per_bin(py, &out)
     }
 
     /// The distribution over bins of a prioritised draw from `region`

@@ -75,7 +75,7 @@ pub struct State {
     /// The next epoch to run.
     pub epoch: u32,
     pub theta: Vec<Real>,
-    /// Boxed: the engine is a 184 KB value, and a state moves between frames.
+    /// Boxed: the engine that holds every config is a 150 KB value, and a state moves between frames.
     pub engine: Box<Engine>,
 }
 

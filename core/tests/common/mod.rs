@@ -1,7 +1,7 @@
 //! Helpers shared by the engine's integration tests.
 #![allow(dead_code)]
 
-use rmrl_gts_core::{Config, Engine, Point};
+use rmrl_gts_core::{Config, Engine, EngineOf, Point};
 
 /// χ² critical value for `dof` degrees of freedom at significance 1e-4, by the
 /// Wilson–Hilferty approximation (within 1% of the exact quantile for dof ≥ 3).
@@ -44,7 +44,7 @@ pub fn assert_chi_square(counts: &[u64], expected_p: &[f64], what: &str) {
 }
 
 /// A score that falls with difficulty, like an untrained agent's return.
-pub fn synthetic_score(engine: &Engine, t: Point) -> f64 {
+pub fn synthetic_score<const B: usize, const T: usize>(engine: &EngineOf<B, T>, t: Point) -> f64 {
     -10.0 * engine.space().difficulty(t) - 1.0
 }
 
@@ -61,8 +61,15 @@ pub fn engine(config: Config) -> Engine {
     Engine::new(config).unwrap()
 }
 
-pub fn snapshot(engine: &Engine) -> Vec<u8> {
+pub fn snapshot<const B: usize, const T: usize>(engine: &EngineOf<B, T>) -> Vec<u8> {
     let mut buf = vec![0u8; engine.snapshot_len()];
     engine.save(&mut buf).unwrap();
     buf
+}
+
+/// The engine's f̄ as a vector (the engine computes it into a buffer).
+pub fn f_bar<const B: usize, const T: usize>(e: &EngineOf<B, T>) -> Vec<f64> {
+    let mut out = vec![0.0; e.space().bin_count()];
+    e.f_bar(&mut out).unwrap();
+    out
 }
