@@ -613,14 +613,19 @@ fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, d
             for arm in names {
                 let a = index(arm)?;
                 let Some(run) = runs.iter().find(|r| r.arm == a && r.config.seed == *seed) else { continue };
-                let source = RunFiles::new(&run.dir).samples;
+                let files = RunFiles::new(&run.dir);
                 if !matches!(progress(run, plan)?, Progress::Trained | Progress::Evaluated) {
                     continue;
+                }
+                let source = &files.samples;
+                // Run folders are committed without their figures: draw them from the CSVs.
+                if ["png", "svg"].iter().any(|ext| !source.with_extension(ext).exists()) {
+                    training_figures(&files, &run.config)?;
                 }
                 let stem = format!("{name}-{arm}");
                 for ext in ["png", "svg"] {
                     let target = dir.join(&stem).with_extension(ext);
-                    write_atomic(&target, &fs::read(source.with_extension(ext)).map_err(io(&source))?)?;
+                    write_atomic(&target, &fs::read(source.with_extension(ext)).map_err(io(source))?)?;
                 }
                 lines.push(format!("training samples, {}, seed {seed}: ![{stem}](figures/{stem}.png)", plan.label(a)));
             }
