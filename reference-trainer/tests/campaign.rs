@@ -131,7 +131,7 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
     std::fs::write(&plan, PLAN).unwrap();
 
     let straight = dir.join("straight");
-    assert!(status(&plan, &straight).contains("no epoch of this plan is measured yet"));
+    assert!(status(&plan, &straight).contains("32 epochs left: no epoch of this plan is measured yet, so no estimate."));
     let output = campaign(&plan, &straight, &[]).output().unwrap();
     assert!(output.status.success());
     assert!(String::from_utf8(output.stdout).unwrap().contains("## RMRL-GTS against MAML (uniform)"));
@@ -201,6 +201,7 @@ fn status_and_stages_report_and_limit_what_is_done() {
     assert!(report.contains("| rmrl_gts | 2 | 0 | 0 | 0/16 |"), "{report}");
     assert!(report.contains("2 of 4 runs finished and evaluated; 2 to train, 2 to evaluate."), "{report}");
     assert!(report.contains("16 epochs left: about"), "an estimate from the uniform arm's epochs: {report}");
+    assert!(report.contains("- stage 0: 0 epochs, about 0.00 h\n- stage 1: 16 epochs, about"), "{report}");
     assert!(report.contains("Unfinished, in campaign order: rmrl_gts/seed0 (0/8), rmrl_gts/seed1 (0/8)."), "{report}");
 
     // A run folder holding another configuration is refused, not overwritten.
