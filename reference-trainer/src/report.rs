@@ -199,12 +199,14 @@ impl Report {
             _ => format!("v ∈ [0, {}]", self.half_width),
         };
         let (b, c) = (&self.baseline_label, &self.candidate_label);
+        // The paper's columns are its strategies at its N_epoch, whatever the arms are called.
+        let (pb, pc) = (self.baseline.label(), self.candidate.label());
         let mut out = format!(
             "{}, training box {box_name}, N_epoch {}: {c} against {b}, seeds {:?}.\n\
              Ours: the metric of the per-task mean over seeds (SPEC §8). Paper: N_epoch 1000.\n\
              Differences are {c} − {b} per seed (same seed, same evaluation streams); the interval is a\n\
              95% percentile bootstrap of their mean; the verdict is SPEC §8's.\n\n\
-             | metric | paper {b} | paper {c} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | verdict |\n\
+             | metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | verdict |\n\
              |---|---|---|---|---|---|---|---|---|\n",
             self.env.label(),
             self.epochs,
