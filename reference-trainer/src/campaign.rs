@@ -487,8 +487,9 @@ impl Evaluated {
         self.configs.iter().map(|c| c.seed).collect()
     }
 
+    /// The runs of `seeds` that are evaluated, in the order of `seeds`.
     fn only(&self, seeds: &[u64]) -> Evaluated {
-        let keep: Vec<usize> = (0..self.configs.len()).filter(|&i| seeds.contains(&self.configs[i].seed)).collect();
+        let keep: Vec<usize> = seeds.iter().filter_map(|&s| self.configs.iter().position(|c| c.seed == s)).collect();
         Evaluated {
             dirs: keep.iter().map(|&i| self.dirs[i].clone()).collect(),
             configs: keep.iter().map(|&i| self.configs[i].clone()).collect(),
@@ -513,10 +514,10 @@ fn evaluated(plan: &Plan, runs: &[PlannedRun]) -> CliResult<Vec<Evaluated>> {
             arm.evals.push(read_csv(&RunFiles::new(&run.dir).eval)?);
         }
     }
+    // By seed, so the seed averages do not depend on the order the plan lists its seeds in.
     for arm in &mut arms {
-        let mut order: Vec<usize> = (0..arm.configs.len()).collect();
-        order.sort_by_key(|&i| arm.configs[i].seed);
-        let seeds: Vec<u64> = order.iter().map(|&i| arm.configs[i].seed).collect();
+        let mut seeds = arm.seeds();
+        seeds.sort_unstable();
         *arm = arm.only(&seeds);
     }
     Ok(arms)
