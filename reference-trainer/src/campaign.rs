@@ -395,6 +395,7 @@ fn train_and_evaluate(plan: &Plan, runs: &[&PlannedRun], found: &[Progress]) -> 
             bar.set_message("evaluating");
             cli::eval(&EvalArgs { run: run.dir.clone(), episodes: None, seed: None, stride: 1 })?;
             bar.set_message("");
+            cli::log_if_hidden(&bar, "trained and evaluated");
         }
     }
     bar.finish();

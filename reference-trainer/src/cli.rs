@@ -8,7 +8,7 @@ use crate::report;
 use crate::run_config::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{Checkpoint, CsvLengths, EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{HumanDuration, ProgressBar, ProgressStyle};
 use rmrl_gts_core::Space;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -371,10 +371,28 @@ pub(crate) fn train_from(args: &TrainArgs, mut state: State, bar: &ProgressBar) 
         if state.epoch.is_multiple_of(state.config.checkpoint_every.max(1)) || state.epoch == stop {
             let checkpoint = Checkpoint { csv_lengths: Some(sync_csvs(&files)?), ..state.checkpoint()? };
             write_json(&files.checkpoint, &checkpoint)?;
+            log_if_hidden(
+                bar,
+                &format!(
+                    "epoch {}/{total}: return before {:.2}, after {:.2}; checkpointed",
+                    state.epoch, summary.mean_pre, summary.mean_post
+                ),
+            );
         }
     }
     training_figures(&files, &state.config)?;
     Ok(state)
+}
+
+/// A progress line for a log: a bar is hidden when stderr is not a terminal
+/// (`nohup`, a cluster job), and a log would otherwise show nothing until the end.
+pub(crate) fn log_if_hidden(bar: &ProgressBar, line: &str) {
+    if bar.is_hidden() {
+        let prefix = bar.prefix();
+        let who = if prefix.is_empty() { String::new() } else { format!("{prefix}: ") };
+        let (done, total) = (bar.position(), bar.length().unwrap_or(0));
+        eprintln!("{who}{line} [{done}/{total} epochs, {} elapsed, about {} left]", HumanDuration(bar.elapsed()), HumanDuration(bar.eta()));
+    }
 }
 
 /// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.

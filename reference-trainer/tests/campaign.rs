@@ -191,8 +191,16 @@ fn status_and_stages_report_and_limit_what_is_done() {
     std::fs::write(&plan, PLAN).unwrap();
     let out = dir.join("out");
     // Stage 0 only: the uniform arm; the report has no pair yet.
-    let output = campaign(&plan, &out, &["--last-stage", "0"]).output().unwrap();
+    let output = campaign(&plan, &out, &["--last-stage", "0"]).stderr(Stdio::piped()).output().unwrap();
     assert!(output.status.success());
+    // stderr is a pipe, so the bar is hidden and a log gets a line per checkpoint and per finished run.
+    let log = String::from_utf8(output.stderr).unwrap();
+    let lines: Vec<&str> = log.lines().collect();
+    assert_eq!(lines.len(), 2 * (4 + 1), "4 checkpoints and one finish per run: {log}");
+    assert!(lines[0].starts_with("uniform/seed0: epoch 2/8: return before "), "{log}");
+    assert!(lines[0].contains("; checkpointed [2/16 epochs, "), "{log}");
+    assert!(lines[4].starts_with("uniform/seed0: trained and evaluated [8/16 epochs, "), "{log}");
+    assert!(lines[9].starts_with("uniform/seed1: trained and evaluated [16/16 epochs, "), "{log}");
     let table = String::from_utf8(output.stdout).unwrap();
     assert!(table.contains("2 of 4 runs evaluated — a partial campaign"), "{table}");
     assert!(table.contains("No seed is evaluated in both arms yet."));
