@@ -253,10 +253,14 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
     let chart = LineChart {
         title,
         x_desc: "target velocity",
-        y_desc: "score after adaptation",
+        y_desc: "score (mean return)",
         lines: vec![
             Line { label: "mean before adaptation".into(), color: GREY, points: band.iter().map(|b| (b.task_x, b.pre)).collect() },
-            Line { label: "mean after adaptation".into(), color: BLUE, points: band.iter().map(|b| (b.task_x, b.post)).collect() },
+            Line {
+                label: "mean after adaptation (band: the seeds' range)".into(),
+                color: BLUE,
+                points: band.iter().map(|b| (b.task_x, b.post)).collect(),
+            },
         ],
         shade_x: Some((0.0, top)),
         bands: vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }],
