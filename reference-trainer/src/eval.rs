@@ -89,22 +89,32 @@ pub struct VelocityMetrics {
     pub min_v_negative: Option<f64>,
 }
 
+/// The scores of (v, score) pairs with lo ≤ v ≤ hi (ends included, on the 0.05 grid).
+fn scores_within(curve: &[(f64, f64)], lo: f64, hi: f64) -> impl Iterator<Item = f64> + '_ {
+    curve.iter().filter(move |(v, _)| *v >= lo - 1e-9 && *v <= hi + 1e-9).map(|&(_, s)| s)
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    sum / n.max(1) as f64
+}
+
+/// The mean score over lo ≤ v ≤ hi of (v, score) pairs.
+pub fn mean_score_over(curve: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
+    mean(scores_within(curve, lo, hi))
+}
+
 /// Metrics of (v, score) pairs, v on the 0.05 grid.
 pub fn velocity_metrics(curve: &[(f64, f64)]) -> VelocityMetrics {
-    let within = |lo: f64, hi: f64| curve.iter().filter(move |(v, _)| *v >= lo - 1e-9 && *v <= hi + 1e-9).map(|&(_, s)| s);
-    let mean = |it: &mut dyn Iterator<Item = f64>| {
-        let (sum, n) = it.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
-        sum / n.max(1) as f64
-    };
     let (v_at_highest, highest_score) = curve.iter().copied().fold((f64::NAN, f64::NEG_INFINITY), |b, p| if p.1 > b.1 { p } else { b });
-    let mean_0_3 = mean(&mut within(0.0, 3.0));
-    let variance_0_3 = mean(&mut within(0.0, 3.0).map(|s| (s - mean_0_3).powi(2)));
+    let mean_0_3 = mean_score_over(curve, 0.0, 3.0);
+    let variance_0_3 = mean(scores_within(curve, 0.0, 3.0).map(|s| (s - mean_0_3).powi(2)));
     let at = |v: f64| curve.iter().find(|(x, _)| (x - v).abs() < 1e-9).map_or(f64::NAN, |&(_, s)| s - highest_score);
     VelocityMetrics {
         highest_score,
         v_at_highest,
         mean_0_3,
-        mean_0_5: mean(&mut within(0.0, 5.0)),
+        mean_0_5: mean_score_over(curve, 0.0, 5.0),
         variance_0_3,
         bias_at_0: at(0.0),
         bias_at_1: at(1.0),
@@ -250,6 +260,8 @@ mod tests {
         assert!((m.variance_0_3 - var).abs() < 1e-12);
         assert_eq!((m.bias_at_0, m.bias_at_1, m.bias_at_2, m.bias_at_3), (-4.0, 0.0, -4.0, -8.0));
         assert_eq!(m.min_v_negative, Some(4.0));
+        // v ∈ [1.5, 5]: 8, 6, 4, 2, 0, −2, −4, −6 → mean 1.
+        assert_eq!(mean_score_over(&curve, 1.5, 5.0), 1.0);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! the verdict on the paper's claim.
 
 use crate::env::EnvKind;
-use crate::eval::{EvalRecord, SeedBand, average_over_seeds, navigation_summary, velocity_metrics};
+use crate::eval::{EvalRecord, SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
 use crate::run_config::{RunConfig, StrategyName, WeightName};
 use crate::stats::{Direction, Paired, Verdict, paired};
 use serde::Serialize;
@@ -21,9 +21,31 @@ pub struct Reference {
     pub rmrl_gts: f64,
 }
 
-/// The metrics of one benchmark, by name, with the paper's numbers where it gives them.
-fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Reference>)> {
-    let r = |maml, rmrl_gts| Some(Reference { maml, rmrl_gts });
+/// What the paper claims of one metric.
+#[derive(Clone, Copy, Debug)]
+enum Claim {
+    /// Its tables (N_epoch 1000): RMRL-GTS against MAML, both numbers given.
+    Table(Reference),
+    /// Fig. 6 and its text (Ant-Vel, N_epoch 200): of MAML, Approach I, Approach II and
+    /// RMRL-GTS, RMRL-GTS "shows the highest scores for high target velocity v (v ≳ 1.5)";
+    /// no numbers.
+    HighestOfTheFour,
+}
+
+/// The lowest v of the paper's "high target velocity" (Fig. 6's text: v ≳ 1.5).
+const HIGH_V: f64 = 1.5;
+
+/// A claim a row's verdict answers: its direction and where the paper makes it.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct RowClaim {
+    pub direction: Direction,
+    pub source: &'static str,
+}
+
+/// The metrics of one benchmark, by name, with the paper's claim where it makes one.
+fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Claim>)> {
+    let r = |maml, rmrl_gts| Some(Claim::Table(Reference { maml, rmrl_gts }));
+    let high_v = ("mean_1.5_5", Some(Claim::HighestOfTheFour));
     match env {
         EnvKind::Navigation => {
             let reference = match half_width {
@@ -39,6 +61,7 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Refe
             ("v_at_highest", r(0.65, 0.90)),
             ("mean_0_3", r(44.51, 44.08)),
             ("mean_0_5", r(-33.82, -15.30)),
+            high_v,
             ("variance_0_3", r(1168.51, 354.19)),
             ("bias_at_0", r(-60.60, -49.72)),
             ("bias_at_1", r(-22.49, -7.65)),
@@ -51,6 +74,7 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Refe
             ("v_at_highest", r(0.40, 0.85)),
             ("mean_0_3", r(45.52, 42.73)),
             ("mean_0_5", r(-27.46, -6.12)),
+            high_v,
             ("variance_0_3", r(748.09, 195.06)),
             ("bias_at_0", r(-35.78, -60.50)),
             ("bias_at_1", r(-29.69, -8.75)),
@@ -74,6 +98,7 @@ fn metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<f64> {
                 m.v_at_highest,
                 m.mean_0_3,
                 m.mean_0_5,
+                mean_score_over(&curve, HIGH_V, 5.0),
                 m.variance_0_3,
                 m.bias_at_0,
                 m.bias_at_1,
@@ -94,7 +119,10 @@ pub fn named_metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<(&'stati
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
     pub metric: &'static str,
+    /// The paper's numbers, where it gives them.
     pub paper: Option<Reference>,
+    /// The paper's claim on this pair of strategies, if it makes one.
+    pub claim: Option<RowClaim>,
     /// The metric of the per-task mean over seeds, baseline and candidate.
     pub baseline: f64,
     pub candidate: f64,
@@ -106,7 +134,7 @@ pub struct Row {
 
 impl Row {
     pub fn verdict(&self) -> Option<Verdict> {
-        self.paper.map(|_| self.stats.verdict)
+        self.claim.map(|_| self.stats.verdict)
     }
 }
 
@@ -155,24 +183,45 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String
     let per_seed = |runs: &Runs| -> Vec<Vec<f64>> { runs.iter().map(|(c, r)| metrics(c, r)).collect() };
     let (base_mean, cand_mean) = (averaged(&baseline)?, averaged(&candidate)?);
     let (base_seeds, cand_seeds) = (per_seed(&baseline), per_seed(&candidate));
-    // A paper claim exists for RMRL-GTS (with the paper's epoch weights) against MAML;
-    // other pairs get the statistics only.
-    let claimed = (baseline_strategy, candidate_strategy) == (StrategyName::Uniform, StrategyName::RmrlGts)
-        && candidate.iter().all(|(c, _)| c.weight_mode == WeightName::Paper);
+    // The paper's claims are on RMRL-GTS with its epoch weights: its tables against
+    // MAML, Fig. 6 against MAML and each approach alone. Other pairs get the statistics only.
+    let rmrl_gts = candidate_strategy == StrategyName::RmrlGts && candidate.iter().all(|(c, _)| c.weight_mode == WeightName::Paper);
+    let applies = |claim: &Claim| {
+        rmrl_gts
+            && match claim {
+                Claim::Table(_) => baseline_strategy == StrategyName::Uniform,
+                Claim::HighestOfTheFour => {
+                    matches!(baseline_strategy, StrategyName::Uniform | StrategyName::Approach1 | StrategyName::Approach2)
+                }
+            }
+    };
+    let source = match first.env {
+        EnvKind::AntVel => "Table 1",
+        EnvKind::HalfcheetahVel => "Table 2",
+        EnvKind::Navigation => "Table 3",
+    };
     let rows = metric_names(first.env, first.half_width)
         .into_iter()
         .enumerate()
-        .map(|(i, (metric, paper))| {
-            let paper = paper.filter(|_| claimed);
+        .map(|(i, (metric, claim))| {
+            let claim = claim.filter(applies);
+            let paper = match claim {
+                Some(Claim::Table(numbers)) => Some(numbers),
+                _ => None,
+            };
+            let claim = claim.map(|c| match c {
+                Claim::Table(p) => RowClaim { direction: Direction::of(p.maml, p.rmrl_gts), source },
+                Claim::HighestOfTheFour => RowClaim { direction: Direction::Higher, source: "Fig. 6" },
+            });
             let column = |seeds: &[Vec<f64>]| seeds.iter().map(|m| m[i]).collect::<Vec<f64>>();
             let (b, c) = (column(&base_seeds), column(&cand_seeds));
-            let claim = paper.map_or(Direction::Higher, |p| Direction::of(p.maml, p.rmrl_gts));
             Row {
                 metric,
                 paper,
+                claim,
                 baseline: base_mean[i],
                 candidate: cand_mean[i],
-                stats: paired(&b, &c, claim),
+                stats: paired(&b, &c, claim.map_or(Direction::Higher, |c| c.direction)),
                 baseline_per_seed: b,
                 candidate_per_seed: c,
             }
@@ -201,9 +250,22 @@ impl Report {
         let (b, c) = (&self.baseline_label, &self.candidate_label);
         // The paper's columns are its strategies at its N_epoch, whatever the arms are called.
         let (pb, pc) = (self.baseline.label(), self.candidate.label());
+        let mut sources: Vec<String> = Vec::new();
+        for row in &self.rows {
+            let Some(claim) = row.claim else { continue };
+            let source = match row.paper {
+                Some(_) => format!("{}, N_epoch 1000", claim.source),
+                None => format!("{}, Ant-Vel at N_epoch 200, a direction without numbers", claim.source),
+            };
+            if !sources.contains(&source) {
+                sources.push(source);
+            }
+        }
+        let paper =
+            if sources.is_empty() { "The paper makes no claim on this pair".into() } else { format!("Paper: {}", sources.join("; ")) };
         let mut out = format!(
             "{}, training box {box_name}, N_epoch {}: {c} against {b}, seeds {:?}.\n\
-             Ours: the metric of the per-task mean over seeds (SPEC §8). Paper: N_epoch 1000.\n\
+             Ours: the metric of the per-task mean over seeds (SPEC §8). {paper}.\n\
              Differences are {c} − {b} per seed (same seed, same evaluation streams); the interval is a\n\
              95% percentile bootstrap of their mean; the verdict is SPEC §8's.\n\n\
              | metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | verdict |\n\
@@ -213,7 +275,12 @@ impl Report {
             self.seeds
         );
         for row in &self.rows {
-            let paper = |f: fn(&Reference) -> f64| row.paper.as_ref().map_or("—".into(), |p| format!("{:.2}", f(p)));
+            let paper = |f: fn(&Reference) -> f64| row.paper.map_or("—".into(), |p| format!("{:.2}", f(&p)));
+            // A claim without numbers says its direction in the candidate's column.
+            let paper_candidate = match (row.paper, row.claim) {
+                (None, Some(claim)) => format!("{} ({})", claim.direction.word(), claim.source),
+                _ => paper(|p| p.rmrl_gts),
+            };
             let differences: Vec<String> = row.stats.differences.iter().map(|d| format!("{d:+.2}")).collect();
             let interval = if row.stats.interval_low.is_nan() {
                 "— (one seed)".into()
@@ -228,7 +295,7 @@ impl Report {
                 "| {} | {} | {} | {:.2} | {:.2} | {} | {agreeing} | {interval} | {verdict} |\n",
                 row.metric,
                 paper(|p| p.maml),
-                paper(|p| p.rmrl_gts),
+                paper_candidate,
                 row.baseline,
                 row.candidate,
                 differences.join(" ")
@@ -267,6 +334,51 @@ mod tests {
         assert!(report.markdown().contains(
             "| mean_post | -204.40 | -198.27 | -17.00 | -15.00 | +2.00 +2.00 +2.00 +2.00 +2.00 | 5 of 5 | [+2.00, +2.00] | reproduced |"
         ));
+    }
+
+    /// Velocity runs scoring `level` + 20 on v < 1.5 and `level` + `high` on v ≥ 1.5 (v = 0, 0.5, …, 5), per seed.
+    fn velocity_runs(strategy: StrategyName, high: &[f64], level: f64) -> Runs {
+        high.iter()
+            .enumerate()
+            .map(|(seed, &h)| {
+                let config = RunConfig { strategy, seed: seed as u64, ..RunConfig::for_env(EnvKind::HalfcheetahVel) };
+                let records = (0..=10)
+                    .map(|i| 0.5 * f64::from(i))
+                    .map(|v| EvalRecord { task_x: v, task_y: 0.0, pre: 0.0, post: level + if v < HIGH_V { 20.0 } else { h } })
+                    .collect();
+                (config, records)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fig6s_claim_is_judged_against_each_approach_and_maml_on_high_velocities_only() {
+        let row = |report: &Report, metric: &str| report.rows.iter().find(|r| r.metric == metric).unwrap().clone();
+        // RMRL-GTS 3, 1, 2 above Approach II on v ≥ 1.5 (8 of the 11 tasks), the same below.
+        let report =
+            compare(velocity_runs(StrategyName::Approach2, &[0.0; 3], 0.0), velocity_runs(StrategyName::RmrlGts, &[3.0, 1.0, 2.0], 0.0))
+                .unwrap();
+        let high = row(&report, "mean_1.5_5");
+        assert_eq!(high.stats.differences, vec![3.0, 1.0, 2.0]);
+        assert_eq!((high.baseline, high.candidate), (0.0, 2.0));
+        assert_eq!(high.verdict(), Some(Verdict::Reproduced));
+        assert!(report.rows.iter().filter(|r| r.metric != "mean_1.5_5").all(|r| r.verdict().is_none()), "Table 2 is on MAML only");
+        let markdown = report.markdown();
+        assert!(markdown.contains("| mean_1.5_5 | — | higher (Fig. 6) | 0.00 | 2.00 | +3.00 +1.00 +2.00 | 3 of 3 |"), "{markdown}");
+        assert!(markdown.contains("Paper: Fig. 6, Ant-Vel at N_epoch 200, a direction without numbers."), "{markdown}");
+        // Against MAML both the table's claims and Fig. 6's stand: RMRL-GTS 0.5 higher below
+        // v = 1.5 and 0.5 lower from there does not reproduce Fig. 6's.
+        let report =
+            compare(velocity_runs(StrategyName::Uniform, &[0.0; 3], 0.0), velocity_runs(StrategyName::RmrlGts, &[-1.0; 3], 0.5)).unwrap();
+        assert_eq!(row(&report, "mean_1.5_5").verdict(), Some(Verdict::NotReproduced));
+        assert_eq!(row(&report, "mean_0_5").paper.map(|p| p.rmrl_gts), Some(-6.12));
+        assert!(report.markdown().contains("Paper: Table 2, N_epoch 1000; Fig. 6, Ant-Vel at N_epoch 200"));
+        // Approach I against Approach II: no claim at all.
+        let report =
+            compare(velocity_runs(StrategyName::Approach2, &[0.0; 2], 0.0), velocity_runs(StrategyName::Approach1, &[1.0; 2], 0.0))
+                .unwrap();
+        assert!(report.rows.iter().all(|r| r.verdict().is_none()));
+        assert!(report.markdown().contains("The paper makes no claim on this pair."));
     }
 
     #[test]

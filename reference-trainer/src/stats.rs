@@ -24,6 +24,14 @@ impl Direction {
         if candidate >= baseline { Direction::Higher } else { Direction::Lower }
     }
 
+    /// The direction in a sentence: "higher" or "lower".
+    pub fn word(self) -> &'static str {
+        match self {
+            Direction::Higher => "higher",
+            Direction::Lower => "lower",
+        }
+    }
+
     fn agrees(self, difference: f64) -> bool {
         match self {
             Direction::Higher => difference > 0.0,
