@@ -32,6 +32,20 @@ enum Claim {
     HighestOfTheFour,
 }
 
+impl Claim {
+    /// The paper's numbers (its tables give them) and the claim a row answers; `table` is
+    /// the benchmark's table.
+    fn for_row(self, table: &'static str) -> (Option<Reference>, RowClaim) {
+        match self {
+            Claim::Table(p) => (Some(p), RowClaim { direction: Direction::of(p.maml, p.rmrl_gts), source: table, setting: "N_epoch 1000" }),
+            Claim::HighestOfTheFour => (
+                None,
+                RowClaim { direction: Direction::Higher, source: "Fig. 6", setting: "Ant-Vel at N_epoch 200, a direction without numbers" },
+            ),
+        }
+    }
+}
+
 /// The lowest v of the paper's "high target velocity" (Fig. 6's text: v ≳ 1.5).
 const HIGH_V: f64 = 1.5;
 
@@ -40,6 +54,8 @@ const HIGH_V: f64 = 1.5;
 pub struct RowClaim {
     pub direction: Direction,
     pub source: &'static str,
+    /// The setting the paper makes it in.
+    pub setting: &'static str,
 }
 
 /// The metrics of one benchmark, by name, with the paper's claim where it makes one.
@@ -204,15 +220,8 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String
         .into_iter()
         .enumerate()
         .map(|(i, (metric, claim))| {
-            let claim = claim.filter(applies);
-            let paper = match claim {
-                Some(Claim::Table(numbers)) => Some(numbers),
-                _ => None,
-            };
-            let claim = claim.map(|c| match c {
-                Claim::Table(p) => RowClaim { direction: Direction::of(p.maml, p.rmrl_gts), source },
-                Claim::HighestOfTheFour => RowClaim { direction: Direction::Higher, source: "Fig. 6" },
-            });
+            let (paper, claim) = claim.filter(applies).map(|c| c.for_row(source)).unzip();
+            let paper = paper.flatten();
             let column = |seeds: &[Vec<f64>]| seeds.iter().map(|m| m[i]).collect::<Vec<f64>>();
             let (b, c) = (column(&base_seeds), column(&cand_seeds));
             Row {
@@ -253,10 +262,7 @@ impl Report {
         let mut sources: Vec<String> = Vec::new();
         for row in &self.rows {
             let Some(claim) = row.claim else { continue };
-            let source = match row.paper {
-                Some(_) => format!("{}, N_epoch 1000", claim.source),
-                None => format!("{}, Ant-Vel at N_epoch 200, a direction without numbers", claim.source),
-            };
+            let source = format!("{}, {}", claim.source, claim.setting);
             if !sources.contains(&source) {
                 sources.push(source);
             }
