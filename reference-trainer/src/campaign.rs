@@ -18,11 +18,11 @@ use crate::cli::{
 };
 use crate::eval::{CurvePoint, EvalRecord, difficulty_curve};
 use crate::plots;
+use crate::progress::EpochBar;
 use crate::report::{self, named_metrics};
 use crate::run_config::RunConfig;
 use crate::trainer::EpochRecord;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use rmrl_gts_core::Space;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -372,12 +372,7 @@ pub fn run(args: &CampaignArgs) -> CliResult<()> {
 fn train_and_evaluate(plan: &Plan, runs: &[&PlannedRun], found: &[Progress]) -> CliResult<()> {
     let total: u64 = runs.iter().map(|r| u64::from(r.config.epochs)).sum();
     let done: u64 = runs.iter().zip(found).map(|(r, &p)| u64::from(epochs_done(p, &r.config))).sum();
-    let bar = ProgressBar::new(total).with_position(done);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix} {bar:30} {pos}/{len} epochs of the campaign  {msg}  [{elapsed_precise} < {eta_precise}]")
-            .map_err(|e| e.to_string())?,
-    );
-    bar.reset_eta();
+    let bar = EpochBar::new(total, done, "epochs of the campaign")?;
     for (run, &p) in runs.iter().zip(found) {
         bar.set_prefix(run.name(plan));
         let files = RunFiles::new(&run.dir);
@@ -395,7 +390,7 @@ fn train_and_evaluate(plan: &Plan, runs: &[&PlannedRun], found: &[Progress]) -> 
             bar.set_message("evaluating");
             cli::eval(&EvalArgs { run: run.dir.clone(), episodes: None, seed: None, stride: 1 })?;
             bar.set_message("");
-            cli::log_if_hidden(&bar, "trained and evaluated");
+            bar.log("trained and evaluated");
         }
     }
     bar.finish();

@@ -4,11 +4,11 @@ use crate::campaign::{self, CampaignArgs};
 use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation_summary, velocity_summary};
 use crate::plots;
+use crate::progress::EpochBar;
 use crate::report;
 use crate::run_config::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{Checkpoint, CsvLengths, EpochRecord, State, TaskRecord, run_epoch};
 use clap::{Args, Parser, Subcommand};
-use indicatif::{HumanDuration, ProgressBar, ProgressStyle};
 use rmrl_gts_core::Space;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -310,11 +310,7 @@ fn parse_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
 /// Trains; returns the final state.
 pub fn train(args: &TrainArgs) -> CliResult<State> {
     let state = open_run(args)?;
-    let bar = ProgressBar::new(u64::from(state.config.epochs)).with_position(u64::from(state.epoch));
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} epochs  {msg}  [{elapsed_precise} < {eta_precise}]")
-            .map_err(|e| e.to_string())?,
-    );
+    let bar = EpochBar::new(u64::from(state.config.epochs), u64::from(state.epoch), "epochs")?;
     let state = train_from(args, state, &bar)?;
     bar.finish();
     Ok(state)
@@ -358,7 +354,7 @@ pub(crate) fn new_run(out: &Path, config: RunConfig) -> CliResult<State> {
 
 /// Trains `state` (opened by `open_run` for `args`) to its last epoch or
 /// `--stop-after`, checkpointing as it goes; `bar` advances one step per epoch.
-pub(crate) fn train_from(args: &TrainArgs, mut state: State, bar: &ProgressBar) -> CliResult<State> {
+pub(crate) fn train_from(args: &TrainArgs, mut state: State, bar: &EpochBar) -> CliResult<State> {
     let files = RunFiles::new(&args.out);
     let total = state.config.epochs;
     let stop = args.stop_after.map_or(total, |n| (state.epoch + n).min(total));
@@ -367,32 +363,18 @@ pub(crate) fn train_from(args: &TrainArgs, mut state: State, bar: &ProgressBar) 
         append_csv(&files.training, &tasks)?;
         append_csv(&files.epochs, std::slice::from_ref(&summary))?;
         bar.set_message(format!("return before {:8.2}  after {:8.2}", summary.mean_pre, summary.mean_post));
-        bar.inc(1);
+        bar.inc();
         if state.epoch.is_multiple_of(state.config.checkpoint_every.max(1)) || state.epoch == stop {
             let checkpoint = Checkpoint { csv_lengths: Some(sync_csvs(&files)?), ..state.checkpoint()? };
             write_json(&files.checkpoint, &checkpoint)?;
-            log_if_hidden(
-                bar,
-                &format!(
-                    "epoch {}/{total}: return before {:.2}, after {:.2}; checkpointed",
-                    state.epoch, summary.mean_pre, summary.mean_post
-                ),
-            );
+            bar.log(&format!(
+                "epoch {}/{total}: return before {:.2}, after {:.2}; checkpointed",
+                state.epoch, summary.mean_pre, summary.mean_post
+            ));
         }
     }
     training_figures(&files, &state.config)?;
     Ok(state)
-}
-
-/// A progress line for a log: a bar is hidden when stderr is not a terminal
-/// (`nohup`, a cluster job), and a log would otherwise show nothing until the end.
-pub(crate) fn log_if_hidden(bar: &ProgressBar, line: &str) {
-    if bar.is_hidden() {
-        let prefix = bar.prefix();
-        let who = if prefix.is_empty() { String::new() } else { format!("{prefix}: ") };
-        let (done, total) = (bar.position(), bar.length().unwrap_or(0));
-        eprintln!("{who}{line} [{done}/{total} epochs, {} elapsed, about {} left]", HumanDuration(bar.elapsed()), HumanDuration(bar.eta()));
-    }
 }
 
 /// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.

@@ -29,6 +29,7 @@ pub mod linalg;
 pub mod maml;
 pub mod plots;
 pub mod policy;
+mod progress;
 pub mod report;
 pub mod rollout;
 pub mod run_config;
