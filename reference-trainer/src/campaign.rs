@@ -628,29 +628,28 @@ fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, d
                 }
                 let source = &files.samples;
                 // Run folders are committed without their figures: draw them from the CSVs.
-                if ["png", "svg"].iter().any(|ext| !source.with_extension(ext).exists()) {
+                if ["png", "svg"].iter().any(|ext| !plots::figure_file(source, ext).exists()) {
                     training_figures(&files, &run.config)?;
                 }
                 let stem = format!("{name}-{arm}");
                 for ext in ["png", "svg"] {
-                    let target = dir.join(&stem).with_extension(ext);
-                    write_atomic(&target, &fs::read(source.with_extension(ext)).map_err(io(source))?)?;
+                    let target = plots::figure_file(&dir.join(&stem), ext);
+                    write_atomic(&target, &fs::read(plots::figure_file(source, ext)).map_err(io(source))?)?;
                 }
                 lines.push(format!("training samples, {}, seed {seed}: ![{stem}](figures/{stem}.png)", plan.label(a)));
             }
         }
         Figure::Overlay { name, title, arms: names } => {
-            let mut series = Vec::new();
+            let (mut series, mut first) = (Vec::new(), None);
             for arm in names {
                 let a = index(arm)?;
-                if !arms[a].configs.is_empty() {
+                if let Some(config) = arms[a].configs.first() {
+                    first.get_or_insert(config);
                     series.push((format!("{} ({} seeds)", plan.label(a), arms[a].configs.len()), arms[a].curve()?));
                 }
             }
-            if series.is_empty() {
-                return Ok(lines);
-            }
-            let config = &runs[0].config;
+            // The figure's own arms give its training box, not the campaign's first run.
+            let Some(config) = first else { return Ok(lines) };
             let x_desc = if config.env == crate::env::EnvKind::Navigation { "goal difficulty max(|x|, |y|)" } else { "target velocity" };
             plots::score_curves(&series, x_desc, (0.0, config.half_width), title, &dir.join(name))?;
             lines.push(format!("{title}: ![{name}](figures/{name}.png)"));

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 use plotters::style::{FontStyle, register_font};
 use rmrl_gts_core::Space;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 type PlotResult = Result<(), String>;
@@ -24,13 +24,22 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
+/// The file `stem.ext`. `Path::with_extension` would cut a stem at its last dot
+/// ("scores_L0.5_200" into "scores_L0.png").
+pub fn figure_file(stem: &Path, ext: &str) -> PathBuf {
+    let mut name = stem.as_os_str().to_owned();
+    name.push(".");
+    name.push(ext);
+    PathBuf::from(name)
+}
+
 /// Renders the same generic drawing `$draw(area)` to `stem.png` and `stem.svg`.
 macro_rules! render {
     ($stem:expr, $size:expr, $draw:expr) => {{
         fonts();
         let stem: &Path = $stem;
-        $draw(BitMapBackend::new(&stem.with_extension("png"), $size).into_drawing_area())?;
-        $draw(SVGBackend::new(&stem.with_extension("svg"), $size).into_drawing_area())
+        $draw(BitMapBackend::new(&figure_file(stem, "png"), $size).into_drawing_area())?;
+        $draw(SVGBackend::new(&figure_file(stem, "svg"), $size).into_drawing_area())
     }};
 }
 
@@ -161,7 +170,12 @@ where
         .map_err(err)?;
     chart.configure_mesh().x_desc(c.x_desc).y_desc(c.y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
     if let Some((a, b)) = c.shade_x {
-        chart.draw_series(std::iter::once(Rectangle::new([(a, y_lo), (b, y_hi)], RGBColor(0, 200, 0).mix(0.08).filled()))).map_err(err)?;
+        let shade = RGBColor(0, 200, 0).mix(0.08);
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(a, y_lo), (b, y_hi)], shade.filled())))
+            .map_err(err)?
+            .label("training range")
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], RGBColor(0, 200, 0).mix(0.25).filled()));
     }
     for band in &c.bands {
         let outline: Vec<(f64, f64)> =

@@ -31,12 +31,12 @@ baseline = "uniform"
 candidate = "rmrl_gts"
 [[figure]]
 kind = "overlay"
-name = "overlay"
+name = "overlay_L0.5"
 title = "tiny overlay"
 arms = ["uniform", "rmrl_gts"]
 [[figure]]
 kind = "samples"
-name = "samples"
+name = "samples_v1.5"
 seed = 1
 arms = ["uniform", "rmrl_gts"]
 "#;
@@ -136,8 +136,15 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
     assert!(output.status.success());
     assert!(String::from_utf8(output.stdout).unwrap().contains("## RMRL-GTS against MAML (uniform)"));
     let expected = contents(&straight);
-    for file in ["table.md", "compare/rmrl_gts-vs-uniform/paired.md", "arms/uniform/heatmap.png", "figures/overlay.svg"] {
+    for file in ["table.md", "compare/rmrl_gts-vs-uniform/paired.md", "arms/uniform/heatmap.png", "figures/overlay_L0.5.svg"] {
         assert!(expected.contains_key(Path::new(file)), "{file} is written");
+    }
+    // Every figure table.md shows is there, names with dots included.
+    let table = String::from_utf8(expected[Path::new("table.md")].clone()).unwrap();
+    let links: Vec<&str> = table.split("](").skip(1).map(|rest| &rest[..rest.find(')').unwrap()]).collect();
+    assert_eq!(links.len(), 5, "{table}");
+    for link in links {
+        assert!(expected.contains_key(Path::new(link)), "table.md shows {link}, which is not written");
     }
     assert!(status(&plan, &straight).contains("4 of 4 runs finished and evaluated; 0 to train, 0 to evaluate."));
 
