@@ -3,7 +3,8 @@
 # results/campaigns/: run again to continue where it stopped (every run
 # resumes from its last checkpoint, finished runs are kept). Long: see each
 # plan's header for its compute, `rmrl-gts campaign PLAN --out DIR --status`
-# for what is left. Commit results/campaigns/ as it goes.
+# for what is left. Commit results/campaigns/ as it goes, each touched campaign's report made
+# again first with `--report-only` (tests/results.rs requires reports that match their runs).
 #   nohup nice bash scripts/run-campaigns.sh > campaigns.log 2>&1 &
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
