@@ -3,6 +3,9 @@
 //! started again each time ends with the same files, bit for bit, as one run
 //! straight through; `--status` counts what is done.
 
+mod common;
+
+use common::{BIN, scratch};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -44,15 +47,8 @@ arms = ["uniform", "rmrl_gts"]
 /// The epochs.csv columns that are wall times: they differ between any two runs.
 const TIMING_COLUMNS: [&str; 6] = ["sampling_s", "physics_s", "inner_s", "meta_gradient_s", "cg_s", "line_search_s"];
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rmrl-gts-campaign-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn campaign(plan: &Path, out: &Path, extra: &[&str]) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_rmrl-gts"));
+    let mut command = Command::new(BIN);
     command.arg("campaign").arg(plan).arg("--out").arg(out).args(extra).stdout(Stdio::piped()).stderr(Stdio::null());
     command
 }

@@ -1,19 +1,14 @@
 //! Every bad input to the `rmrl-gts` binary gets one clear line on stderr and
 //! exit code 1: no panic (exit 101), no hang (each call has a time limit).
 
+mod common;
+
+use common::{BIN, scratch};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_rmrl-gts");
 const TINY: [&str; 8] = ["--epochs", "2", "--episodes", "2", "--horizon", "10", "--checkpoint-every", "1"];
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rmrl-gts-cli-errors-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Runs the binary with a 120 s limit; returns (exit code, stderr).
 fn rmrl_gts(args: &[&str]) -> (i32, String) {

@@ -5,16 +5,11 @@
 //! uninterrupted run ends: the same θ, the same training.csv, the same
 //! epochs.csv but for its timing columns.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{BIN, copy_tree, scratch};
+use std::path::Path;
 use std::process::Command;
-
-const BIN: &str = env!("CARGO_BIN_EXE_rmrl-gts");
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rmrl-gts-faults-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 fn train(out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(BIN);
@@ -35,14 +30,6 @@ fn outcome(dir: &Path) -> (serde_json::Value, String, Vec<String>) {
     (checkpoint["theta"].clone(), std::fs::read_to_string(dir.join("training.csv")).unwrap(), epochs)
 }
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
-    }
-}
-
 #[test]
 fn a_run_killed_inside_any_write_resumes_to_the_same_end() {
     let strace = Command::new("strace").arg("-V").output();
@@ -59,7 +46,7 @@ fn a_run_killed_inside_any_write_resumes_to_the_same_end() {
     let (mut killed, mut inside_checkpoint) = (0, 0);
     for n in (1..=12).chain([16, 24, 40, 80]) {
         let dir = scratch(&format!("kill-{n}"));
-        copy_dir(&start, &dir);
+        copy_tree(&start, &dir);
         let mut c = Command::new("strace");
         c.args(["-f", "-qq", "-o", "/dev/null", "-e", "trace=write", "-e", &format!("inject=write:signal=KILL:when={n}")]);
         c.arg(BIN).arg("train").arg("--resume").arg("--out").arg(&dir);

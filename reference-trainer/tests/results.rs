@@ -6,31 +6,15 @@
 //! until the results are regenerated (`campaign … --report-only`, `paired`).
 //! Figures are redrawn too but not compared.
 
+mod common;
+
+use common::{BIN, copy_tree, scratch};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn results() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../results")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rmrl-gts-results-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).unwrap();
-        }
-    }
 }
 
 /// The report's text files under `dir`, by relative path; `runs/` (the inputs) aside.
@@ -72,14 +56,7 @@ fn every_reported_campaign_is_what_its_runs_give() {
         let copy = scratch(&name);
         copy_tree(&dir, &copy);
         let plan = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/paper").join(format!("{name}.toml"));
-        let output = Command::new(env!("CARGO_BIN_EXE_rmrl-gts"))
-            .arg("campaign")
-            .arg(&plan)
-            .arg("--out")
-            .arg(&copy)
-            .arg("--report-only")
-            .output()
-            .unwrap();
+        let output = Command::new(BIN).arg("campaign").arg(&plan).arg("--out").arg(&copy).arg("--report-only").output().unwrap();
         assert!(output.status.success(), "{name}: {}", String::from_utf8_lossy(&output.stderr));
         assert_same(&report_texts(&dir), &report_texts(&copy), &name);
         std::fs::remove_dir_all(&copy).unwrap();
@@ -93,7 +70,7 @@ fn every_one_seed_paired_report_is_what_its_runs_give() {
     for name in ["navigation-100", "halfcheetah-vel-50"] {
         let dir = results().join(name);
         let out = scratch(name);
-        let status = Command::new(env!("CARGO_BIN_EXE_rmrl-gts"))
+        let status = Command::new(BIN)
             .arg("paired")
             .arg("--baseline")
             .arg(dir.join("uniform"))
