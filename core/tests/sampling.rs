@@ -319,6 +319,72 @@ fn golden_tasks_pin_the_generator_and_the_sampler_across_platforms() {
 
 const GOLDEN: [u64; 2] = [0x3fa9669a860d99eb, 0x3fc677cf979a2b74];
 
+/// FNV-1a over the bits of every task `config`'s engine draws in 80 epochs,
+/// scored by a rugged function of difficulty built from exact IEEE operations
+/// only (no libm), so the fingerprint is the same on every platform. 80 epochs
+/// of N_epoch 60 take Approach I through all its expansions and past them.
+fn draws_fingerprint(config: Config) -> u64 {
+    let mut e = engine(Config { n_epoch: 60, ..config });
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for epoch in 0..80 {
+        let tasks = e.next_tasks(epoch).unwrap().to_vec();
+        for bits in tasks.iter().flat_map(|t| t.map(f64::to_bits)) {
+            for byte in bits.to_le_bytes() {
+                hash = (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+        let scores: Vec<f64> = tasks
+            .iter()
+            .map(|&t| {
+                let d = e.space().difficulty(t);
+                -10.0 * d - 1.0 + 6.0 * ((7.0 * d) % 1.0)
+            })
+            .collect();
+        e.record(epoch, &tasks, &scores).unwrap();
+    }
+    hash
+}
+
+#[test]
+fn every_strategy_draws_the_same_tasks_as_when_runs_were_committed() {
+    // A resumed campaign continues from a snapshot: if any strategy's draws changed
+    // (the sampler, the spline, the schedule, the generator), committed runs
+    // could no longer be continued or reproduced. So every strategy in every kind
+    // of space is pinned by a fingerprint of 80 epochs of draws. A change that
+    // means to change the draws updates these, and its commit says why.
+    let spaces = [
+        ("one-sided 1D", Config::paper_velocity()),
+        ("symmetric 1D", Config { kind: SpaceKind::Symmetric1D, tau_min: -3.0, ..Config::paper_velocity() }),
+        ("2D", Config::paper_navigation(0.5)),
+    ];
+    let strategies = [Strategy::Uniform, Strategy::Approach1, Strategy::Approach2, Strategy::RmrlGts];
+    let mut found = Vec::new();
+    for (space, config) in spaces {
+        for strategy in strategies {
+            found.push((space, strategy, draws_fingerprint(Config { strategy, ..config })));
+        }
+    }
+    let expected: Vec<u64> = FINGERPRINTS.to_vec();
+    let got: Vec<u64> = found.iter().map(|f| f.2).collect();
+    assert_eq!(got, expected, "draws changed: {found:x?}");
+}
+
+/// By space (one-sided 1D, symmetric 1D, 2D), then strategy (uniform, I, II, RMRL-GTS).
+const FINGERPRINTS: [u64; 12] = [
+    0xca6cd9cab92d9603,
+    0xcf1fbc1632349f4b,
+    0xa57016533cc60665,
+    0xbe5393536f47a026,
+    0x1b4f8c6786685428,
+    0x89cf74a2df33a097,
+    0x07edddaf6a1b4117,
+    0x09eb37f6318200af,
+    0x2e1717b0652c6f1d,
+    0x639df6b199e0c1e4,
+    0xe93887590766707f,
+    0x5fcf65b1a0328eaa,
+];
+
 /// Kolmogorov–Smirnov D of `u` against U(0, 1); the 1e-4 critical value is 1.95 / √n.
 fn assert_uniform(mut u: Vec<f64>, what: &str) {
     assert!(u.iter().all(|x| (0.0..=1.0).contains(x)), "{what}: a position outside its piece");
