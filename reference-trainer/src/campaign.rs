@@ -13,7 +13,7 @@
 //! columns aside), and losing at most the epochs since each run's last checkpoint.
 
 use crate::cli::{
-    self, CliResult, EvalArgs, RunFiles, TrainArgs, aggregate_runs, io, load_checkpoint, read_csv, training_figures, write_atomic,
+    self, CliResult, EvalArgs, RunFiles, RunLock, TrainArgs, aggregate_runs, io, load_checkpoint, read_csv, training_figures, write_atomic,
     write_json,
 };
 use crate::eval::{CurvePoint, EvalRecord, difficulty_curve};
@@ -376,19 +376,24 @@ fn train_and_evaluate(plan: &Plan, runs: &[&PlannedRun], found: &[Progress]) -> 
     for (run, &p) in runs.iter().zip(found) {
         bar.set_prefix(run.name(plan));
         let files = RunFiles::new(&run.dir);
-        match p {
+        let lock = match p {
             Progress::Training(done) => {
                 let args = TrainArgs { out: run.dir.clone(), resume: done > 0, ..Default::default() };
+                let (lock, state) = if done > 0 { cli::open_run(&args)? } else { cli::new_run(&run.dir, run.config.clone())? };
                 let _ = fs::remove_file(&files.summary);
-                let state = if done > 0 { cli::open_run(&args)? } else { cli::new_run(&run.dir, run.config.clone())? };
-                cli::train_from(&args, state, &bar)?;
+                cli::train_from(&lock, &args, state, &bar)?;
+                lock
             }
             // Figures drawn after the last checkpoint may be torn by a kill: redraw them.
-            Progress::Trained | Progress::Evaluated => training_figures(&files, &run.config)?,
-        }
+            Progress::Trained | Progress::Evaluated => {
+                let lock = RunLock::take(&run.dir)?;
+                training_figures(&files, &run.config)?;
+                lock
+            }
+        };
         if p != Progress::Evaluated {
             bar.set_message("evaluating");
-            cli::eval(&EvalArgs { run: run.dir.clone(), episodes: None, seed: None, stride: 1 })?;
+            cli::eval_held(&lock, &EvalArgs { run: run.dir.clone(), episodes: None, seed: None, stride: 1 })?;
             bar.set_message("");
             bar.log("trained and evaluated");
         }

@@ -307,21 +307,47 @@ fn parse_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
     serde_json::from_str(&text).map_err(io(&files.checkpoint))
 }
 
+/// A run folder held for writing. Every command that writes a run (train, eval,
+/// plot, a campaign's run) holds it, so a second process on the same run (a
+/// campaign started twice, a cluster's retry beside a task it lost sight of) is
+/// refused instead of interleaving its rows and checkpoints with the first's.
+/// It is flock(2) on the folder itself: no lock file to leave behind or commit,
+/// and the kernel lets go when the process ends, however it ends.
+pub(crate) struct RunLock {
+    _folder: fs::File,
+}
+
+impl RunLock {
+    /// Locks the existing run folder `dir`, or says who holds it.
+    pub(crate) fn take(dir: &Path) -> CliResult<RunLock> {
+        let folder = fs::File::open(dir).map_err(io(dir))?;
+        match folder.try_lock() {
+            Ok(()) => Ok(RunLock { _folder: folder }),
+            Err(fs::TryLockError::WouldBlock) => Err(format!(
+                "{}: another rmrl-gts process is writing this run (train, eval, plot or campaign): let it end or stop it first",
+                dir.display()
+            )),
+            Err(fs::TryLockError::Error(e)) => Err(format!("{}: cannot lock the run folder: {e}", dir.display())),
+        }
+    }
+}
+
 /// Trains; returns the final state.
 pub fn train(args: &TrainArgs) -> CliResult<State> {
-    let state = open_run(args)?;
+    let (lock, state) = open_run(args)?;
     let bar = EpochBar::new(u64::from(state.config.epochs), u64::from(state.epoch), "epochs")?;
-    let state = train_from(args, state, &bar)?;
+    let state = train_from(&lock, args, state, &bar)?;
     bar.finish();
     Ok(state)
 }
 
-/// The run `args` asks for: its checkpoint with `--resume` (checked against the
-/// options and with its CSVs cut back to it), else a fresh run folder.
-pub(crate) fn open_run(args: &TrainArgs) -> CliResult<State> {
+/// The run `args` asks for, locked: its checkpoint with `--resume` (checked
+/// against the options and with its CSVs cut back to it), else a fresh run folder.
+pub(crate) fn open_run(args: &TrainArgs) -> CliResult<(RunLock, State)> {
     if !args.resume {
         return new_run(&args.out, resolve_config(args)?);
     }
+    let lock = RunLock::take(&args.out)?;
     let files = RunFiles::new(&args.out);
     let state = load_checkpoint(&files)?;
     if read_config(&files.config)? != state.config {
@@ -334,27 +360,32 @@ pub(crate) fn open_run(args: &TrainArgs) -> CliResult<State> {
         .ok_or_else(|| format!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
     let state = State::resume(state)?;
     truncate_csvs(&files, lengths)?;
-    Ok(state)
+    Ok((lock, state))
 }
 
-/// A fresh run of `config` in the folder `out`, which must hold no checkpoint.
-pub(crate) fn new_run(out: &Path, config: RunConfig) -> CliResult<State> {
+/// A fresh run of `config` in the folder `out`, which must hold no checkpoint; locked.
+pub(crate) fn new_run(out: &Path, config: RunConfig) -> CliResult<(RunLock, State)> {
     let files = RunFiles::new(out);
     if files.checkpoint.exists() {
         return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
     }
     config.validate()?;
     fs::create_dir_all(out).map_err(io(out))?;
+    let lock = RunLock::take(out)?;
+    // Checked again under the lock: another process may have started this run meanwhile.
+    if files.checkpoint.exists() {
+        return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
+    }
     write_atomic(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?.as_bytes())?;
     for f in [&files.training, &files.epochs] {
         let _ = fs::remove_file(f);
     }
-    State::new(config)
+    Ok((lock, State::new(config)?))
 }
 
 /// Trains `state` (opened by `open_run` for `args`) to its last epoch or
 /// `--stop-after`, checkpointing as it goes; `bar` advances one step per epoch.
-pub(crate) fn train_from(args: &TrainArgs, mut state: State, bar: &EpochBar) -> CliResult<State> {
+pub(crate) fn train_from(_held: &RunLock, args: &TrainArgs, mut state: State, bar: &EpochBar) -> CliResult<State> {
     let files = RunFiles::new(&args.out);
     let total = state.config.epochs;
     let stop = args.stop_after.map_or(total, |n| (state.epoch + n).min(total));
@@ -389,12 +420,18 @@ pub(crate) fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResul
 
 /// Redraws a run's training figures.
 pub fn plot(args: &PlotArgs) -> CliResult<()> {
+    let _lock = RunLock::take(&args.run)?;
     let files = RunFiles::new(&args.run);
     training_figures(&files, &load_checkpoint(&files)?.config)
 }
 
 /// Evaluates a run's final policy; returns the records.
 pub fn eval(args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
+    eval_held(&RunLock::take(&args.run)?, args)
+}
+
+/// `eval` of a run this process holds.
+pub(crate) fn eval_held(_held: &RunLock, args: &EvalArgs) -> CliResult<Vec<EvalRecord>> {
     let files = RunFiles::new(&args.run);
     let state = load_checkpoint(&files)?;
     let config = &state.config;

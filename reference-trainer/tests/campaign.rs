@@ -215,6 +215,17 @@ fn status_and_stages_report_and_limit_what_is_done() {
     assert!(report.contains("- stage 0: 0 epochs, about 0.00 h\n- stage 1: 16 epochs, about"), "{report}");
     assert!(report.contains("Unfinished, in campaign order: rmrl_gts/seed0 (0/8), rmrl_gts/seed1 (0/8)."), "{report}");
 
+    // A run another process holds (this test, as a second campaign would) is refused and left alone.
+    let held = std::fs::File::open(out.join("runs/uniform/seed0")).unwrap();
+    held.lock().unwrap();
+    let before = contents(&out);
+    let output = campaign(&plan, &out, &["--last-stage", "0"]).stderr(Stdio::piped()).output().unwrap();
+    assert!(!output.status.success());
+    let message = String::from_utf8(output.stderr).unwrap();
+    assert!(message.contains("seed0: another rmrl-gts process is writing this run"), "{message}");
+    assert!(contents(&out) == before, "a refused campaign changed its folder");
+    drop(held);
+
     // A run folder holding another configuration is refused, not overwritten.
     let other = PLAN.replace("epochs = 8", "epochs = 9");
     std::fs::write(&plan, other).unwrap();

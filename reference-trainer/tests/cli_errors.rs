@@ -4,6 +4,7 @@
 mod common;
 
 use common::{BIN, scratch};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -73,6 +74,41 @@ fn bad_configs_are_refused_with_their_field_named() {
         refused(&["train", "--out", out, "--config", file.to_str().unwrap()], expected);
     }
     assert!(!Path::new(out).join("checkpoint.json").exists(), "a refused config starts no run");
+}
+
+/// The files of a run folder and their bytes.
+fn files_of(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).map(|p| (p.clone(), std::fs::read(p).unwrap())).collect()
+}
+
+#[test]
+fn a_run_another_process_writes_is_refused_and_left_as_it_was() {
+    let partial = trained("held-partial", "4", &["--stop-after", "1"]);
+    let finished = trained("held-finished", "4", &[]);
+    let fresh = scratch("held-fresh");
+    // This test holds the three folders, as a trainer writing them would.
+    let held: Vec<std::fs::File> = [&partial, &finished, &fresh]
+        .iter()
+        .map(|dir| {
+            let folder = std::fs::File::open(dir).unwrap();
+            folder.lock().unwrap();
+            folder
+        })
+        .collect();
+    let before: Vec<_> = [&partial, &finished, &fresh].map(|d| files_of(d)).into();
+    let (partial_s, finished_s, fresh_s) = (partial.to_str().unwrap(), finished.to_str().unwrap(), fresh.to_str().unwrap());
+    let writing = "another rmrl-gts process is writing this run";
+    refused(&["train", "--resume", "--out", partial_s], writing);
+    refused(&[&["train", "--out", fresh_s][..], &TINY].concat(), writing);
+    refused(&["eval", "--run", finished_s, "--stride", "100"], writing);
+    refused(&["plot", "--run", finished_s], writing);
+    let after: Vec<_> = [&partial, &finished, &fresh].map(|d| files_of(d)).into();
+    assert!(after == before, "a refused command changed a run folder");
+    // Once let go, the same commands go through.
+    drop(held);
+    assert_eq!(rmrl_gts(&["train", "--resume", "--out", partial_s]).0, 0);
+    assert_eq!(rmrl_gts(&["eval", "--run", finished_s, "--stride", "100"]).0, 0);
+    assert!(finished.join("summary.json").exists());
 }
 
 #[test]
