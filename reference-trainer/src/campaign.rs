@@ -650,8 +650,7 @@ fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, d
                 let a = index(arm)?;
                 if let Some(config) = arms[a].configs.first() {
                     first.get_or_insert(config);
-                    let seeds = arms[a].configs.len();
-                    series.push((format!("{} ({seeds} seed{})", plan.label(a), if seeds == 1 { "" } else { "s" }), arms[a].curve()?));
+                    series.push((format!("{} ({})", plan.label(a), plots::seeds(arms[a].configs.len())), arms[a].curve()?));
                 }
             }
             // The figure's own arms give its training box, not the campaign's first run.

@@ -497,7 +497,7 @@ pub(crate) fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>) 
     fs::create_dir_all(out).map_err(io(out))?;
     let files = RunFiles::new(out);
     write_csv(&out.join("aggregate.csv"), &band)?;
-    let title = format!("{}, {}, {} seeds", config.env.label(), label.unwrap_or(config.strategy.label()), configs.len());
+    let title = format!("{}, {}, {}", config.env.label(), label.unwrap_or(config.strategy.label()), plots::seeds(configs.len()));
     match config.env {
         EnvKind::Navigation => {
             write_json(&files.summary, &navigation_summary(&mean, config.half_width))?;

@@ -24,6 +24,11 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
+/// "1 seed", "5 seeds": how a figure names the seeds behind a curve.
+pub fn seeds(n: usize) -> String {
+    format!("{n} seed{}", if n == 1 { "" } else { "s" })
+}
+
 /// The file `stem.ext`. `Path::with_extension` would cut a stem at its last dot
 /// ("scores_L0.5_200" into "scores_L0.png").
 pub fn figure_file(stem: &Path, ext: &str) -> PathBuf {
