@@ -150,6 +150,9 @@ struct LineChart<'a> {
     shade_x: Option<(f64, f64)>,
     bands: Vec<Band>,
     legend: SeriesLabelPosition,
+    /// A dot at every point, and room around the x range: for lines of a few
+    /// points (Fig. 9's N_epoch), of which one alone would not show.
+    markers: bool,
 }
 
 const GREY: RGBColor = RGBColor(120, 120, 120);
@@ -163,6 +166,8 @@ where
     let band = c.bands.iter().flat_map(|b| b.points.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]));
     let points = || c.lines.iter().flat_map(|l| l.points.iter().copied()).chain(band.clone());
     let (x_lo, x_hi) = range(points().map(|(x, _)| x))?;
+    let x_pad = if c.markers { 0.08 * (x_hi - x_lo).max(x_hi.abs().max(1.0)) } else { 0.0 };
+    let (x_lo, x_hi) = (x_lo - x_pad, x_hi + x_pad);
     let (lo, hi) = range(points().map(|(_, y)| y))?;
     let pad = 0.05 * (hi - lo).max(1.0);
     let (y_lo, y_hi) = (lo - pad, hi + pad);
@@ -189,8 +194,12 @@ where
     }
     for line in &c.lines {
         let color = line.color;
-        chart
-            .draw_series(LineSeries::new(line.points.iter().copied(), color.stroke_width(2)))
+        let drawn = if c.markers {
+            chart.draw_series(LineSeries::new(line.points.iter().copied(), color.filled().stroke_width(2)).point_size(4))
+        } else {
+            chart.draw_series(LineSeries::new(line.points.iter().copied(), color.stroke_width(2)))
+        };
+        drawn
             .map_err(err)?
             .label(line.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
@@ -221,6 +230,7 @@ pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotR
         shade_x: None,
         bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
+        markers: false,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -244,6 +254,7 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
         shade_x: None,
         bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
+        markers: false,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -263,6 +274,7 @@ pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Pat
         shade_x: Some((0.0, top)),
         bands: Vec::new(),
         legend: SeriesLabelPosition::UpperRight,
+        markers: false,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -284,6 +296,7 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
         shade_x: Some((0.0, top)),
         bands: vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }],
         legend: SeriesLabelPosition::UpperRight,
+        markers: false,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -312,6 +325,7 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
         shade_x: Some(shade_x),
         bands,
         legend: SeriesLabelPosition::UpperRight,
+        markers: false,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -331,6 +345,7 @@ pub fn scores_against_epochs(series: &[(String, Vec<(f64, f64)>)], title: &str, 
         shade_x: None,
         bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
+        markers: true,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
