@@ -273,9 +273,11 @@ impl Report {
             "{}, training box {box_name}, N_epoch {}: {c} against {b}, seeds {:?}.\n\
              Ours: the metric of the per-task mean over seeds (SPEC §8). {paper}.\n\
              Differences are {c} − {b} per seed (same seed, same evaluation streams); the interval is a\n\
-             95% percentile bootstrap of their mean; the verdict is SPEC §8's.\n\n\
-             | metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | verdict |\n\
-             |---|---|---|---|---|---|---|---|---|\n",
+             95% percentile bootstrap of their mean; the verdict is SPEC §8's. Beside it, p is the exact\n\
+             one-sided sign-flip test's in the paper's direction: the share of the 2ⁿ sign choices for the\n\
+             n differences whose sum goes at least as far that way (never below 1/2ⁿ: 1/32 for five seeds).\n\n\
+             | metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | sign-flip p | verdict |\n\
+             |---|---|---|---|---|---|---|---|---|---|\n",
             self.env.label(),
             self.epochs,
             self.seeds
@@ -293,12 +295,13 @@ impl Report {
             } else {
                 format!("[{:+.2}, {:+.2}]", row.stats.interval_low, row.stats.interval_high)
             };
-            let (agreeing, verdict) = match row.verdict() {
-                Some(v) => (format!("{} of {}", row.stats.agreeing_seeds, row.stats.differences.len()), v.label()),
-                None => ("—".into(), "no claim"),
+            let n = row.stats.differences.len();
+            let (agreeing, p, verdict) = match row.verdict() {
+                Some(v) => (format!("{} of {n}", row.stats.agreeing_seeds), sign_flip_text(row.stats.sign_flip_p, n), v.label()),
+                None => ("—".into(), "—".into(), "no claim"),
             };
             out += &format!(
-                "| {} | {} | {} | {:.2} | {:.2} | {} | {agreeing} | {interval} | {verdict} |\n",
+                "| {} | {} | {} | {:.2} | {:.2} | {} | {agreeing} | {interval} | {p} | {verdict} |\n",
                 row.metric,
                 paper(|p| p.maml),
                 paper_candidate,
@@ -309,6 +312,15 @@ impl Report {
         }
         out
     }
+}
+
+/// An exact sign-flip p as the count of sign choices it is: "2/32".
+fn sign_flip_text(p: f64, n: usize) -> String {
+    if p.is_nan() {
+        return "—".into();
+    }
+    let patterns = 1u64 << n;
+    format!("{}/{patterns}", (p * patterns as f64).round())
 }
 
 #[cfg(test)]
@@ -338,7 +350,7 @@ mod tests {
         assert_eq!(row.stats.differences, vec![2.0; 5]);
         assert_eq!(row.verdict(), Some(Verdict::Reproduced));
         assert!(report.markdown().contains(
-            "| mean_post | -204.40 | -198.27 | -17.00 | -15.00 | +2.00 +2.00 +2.00 +2.00 +2.00 | 5 of 5 | [+2.00, +2.00] | reproduced |"
+            "| mean_post | -204.40 | -198.27 | -17.00 | -15.00 | +2.00 +2.00 +2.00 +2.00 +2.00 | 5 of 5 | [+2.00, +2.00] | 1/32 | reproduced |"
         ));
     }
 

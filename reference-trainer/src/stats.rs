@@ -73,6 +73,8 @@ pub struct Paired {
     /// fewer than two seeds, where no interval exists.
     pub interval_low: f64,
     pub interval_high: f64,
+    /// The exact one-sided sign-flip p-value in the claimed direction ([`sign_flip_p`]).
+    pub sign_flip_p: f64,
     pub claim: Direction,
     pub verdict: Verdict,
 }
@@ -91,6 +93,7 @@ pub fn paired(baseline: &[f64], candidate: &[f64], claim: Direction) -> Paired {
     };
     Paired {
         agreeing_seeds: differences.iter().filter(|&&d| claim.agrees(d)).count(),
+        sign_flip_p: sign_flip_p(&differences, claim),
         differences,
         mean_difference,
         interval_low,
@@ -98,6 +101,37 @@ pub fn paired(baseline: &[f64], candidate: &[f64], claim: Direction) -> Paired {
         claim,
         verdict,
     }
+}
+
+/// The most seeds [`sign_flip_p`] enumerates (2ⁿ sign choices).
+pub const MAX_SIGN_FLIP_SEEDS: usize = 20;
+
+/// The exact one-sided p-value of the paired sign-flip (randomisation) test. If
+/// the strategies did not differ, each seed's difference would be as likely
+/// negative as positive; p is the share of the 2ⁿ choices of signs for the
+/// differences whose sum lies at least as far in the claimed direction as the
+/// observed one. It reads beside the bootstrap interval, which small n makes
+/// narrow: with n seeds p is never below 2⁻ⁿ (1/32 for five). NaN without seeds
+/// or with more than [`MAX_SIGN_FLIP_SEEDS`].
+pub fn sign_flip_p(differences: &[f64], claim: Direction) -> f64 {
+    let n = differences.len();
+    if n == 0 || n > MAX_SIGN_FLIP_SEEDS {
+        return f64::NAN;
+    }
+    let toward = |d: f64| if claim == Direction::Higher { d } else { -d };
+    let observed: f64 = differences.iter().map(|&d| toward(d)).sum();
+    let sizes: Vec<f64> = differences.iter().map(|d| d.abs()).collect();
+    // A choice of signs that gives the observed sum in another order of additions
+    // must count as reaching it.
+    let tie = 1e-9 * sizes.iter().sum::<f64>();
+    let patterns = 1u64 << n;
+    let reaching = (0..patterns)
+        .filter(|signs| {
+            let sum: f64 = sizes.iter().enumerate().map(|(i, &a)| if signs >> i & 1 == 1 { a } else { -a }).sum();
+            sum >= observed - tie
+        })
+        .count();
+    reaching as f64 / patterns as f64
 }
 
 fn mean(values: &[f64]) -> f64 {
@@ -154,6 +188,48 @@ mod tests {
         let p = paired(&[-10.0], &[-5.0], Direction::Higher);
         assert!(p.interval_low.is_nan() && p.interval_high.is_nan());
         assert_eq!(p.verdict, Verdict::SameDirectionNotSettled);
+    }
+
+    #[test]
+    fn sign_flip_p_worked_by_hand() {
+        // All five differences positive: only the observed signs reach the observed sum.
+        assert_eq!(sign_flip_p(&[1.0, 2.0, 3.0, 4.0, 5.0], Direction::Higher), 1.0 / 32.0);
+        assert_eq!(sign_flip_p(&[-1.0, -2.0, -3.0, -4.0, -5.0], Direction::Lower), 1.0 / 32.0);
+        // Against the claim every choice of signs reaches the observed sum (−15).
+        assert_eq!(sign_flip_p(&[1.0, 2.0, 3.0, 4.0, 5.0], Direction::Lower), 1.0);
+        // Navigation L = 1 (README): sum 43.44. All signs + gives 49.68; the observed
+        // signs (only −3.12) give 43.44; every other choice flips a difference of at
+        // least 5.17, giving at most 49.68 − 10.34 = 39.34. So 2 of 32.
+        assert_eq!(sign_flip_p(&[-3.12, 10.83, 5.17, 18.09, 12.47], Direction::Higher), 2.0 / 32.0);
+        // L = 2: sum 31.84 = 109.28 − 2·38.72. A choice of signs reaches it when the
+        // sizes it makes negative add up to at most 38.72: none; 10.11; 10.50; both
+        // (20.61); 18.12; 18.12 + 10.11; 18.12 + 10.50; 20.60; 20.60 + 10.11;
+        // 20.60 + 10.50; 20.60 + 18.12 (the observed). 18.12 + 10.50 + 10.11 = 38.73
+        // just misses. So 11 of 32.
+        assert_eq!(sign_flip_p(&[-20.60, -18.12, 10.50, 49.95, 10.11], Direction::Higher), 11.0 / 32.0);
+        // No difference at all: every choice ties.
+        assert_eq!(sign_flip_p(&[0.0; 3], Direction::Higher), 1.0);
+        assert_eq!(sign_flip_p(&[2.0], Direction::Higher), 0.5);
+        assert!(sign_flip_p(&[], Direction::Higher).is_nan());
+        assert!(sign_flip_p(&[1.0; MAX_SIGN_FLIP_SEEDS + 1], Direction::Higher).is_nan());
+        assert_eq!(sign_flip_p(&[1.0; MAX_SIGN_FLIP_SEEDS], Direction::Higher), 1.0 / f64::from(1u32 << 20));
+    }
+
+    #[test]
+    fn sign_flip_p_holds_its_level_when_nothing_differs() {
+        // Five differences from a symmetric continuous law: each of the 32 sign
+        // choices is equally likely and ties have probability 0, so p ≤ k/32 with
+        // probability exactly k/32. At k = 2 over 4000 trials: sd 0.0038, accept ±4.5 sd.
+        let mut rng = Pcg32::from_seed_u64(12);
+        let trials = 4000;
+        let small = (0..trials)
+            .filter(|_| {
+                let differences: Vec<f64> = (0..5).map(|_| 2.0 * rng.next_unit() - 1.0).collect();
+                sign_flip_p(&differences, Direction::Higher) <= 2.0 / 32.0
+            })
+            .count();
+        let rate = small as f64 / f64::from(trials);
+        assert!((rate - 2.0 / 32.0).abs() < 4.5 * 0.0038, "P(p ≤ 2/32) = {rate}");
     }
 
     #[test]
