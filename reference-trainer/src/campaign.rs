@@ -661,7 +661,7 @@ fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, d
         }
         Figure::Epochs { name, title, arms: names, at } => {
             // One line per strategy and task: (N_epoch, seed-mean score) of each evaluated arm.
-            let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+            let mut series: Vec<plots::EpochSeries> = Vec::new();
             for arm in names {
                 let a = index(arm)?;
                 if arms[a].configs.is_empty() {
@@ -674,22 +674,22 @@ fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, d
                         .iter()
                         .find(|p| (p.difficulty - d).abs() <= 1e-9)
                         .ok_or_else(|| format!("figure {name}: no test task has difficulty {d}"))?;
-                    let label = format!("{}, at {d}", config.strategy.label());
-                    let line = match series.iter_mut().find(|(l, _)| *l == label) {
+                    let strategy = config.strategy.label();
+                    let line = match series.iter_mut().find(|s| s.strategy == strategy && s.task == d) {
                         Some(line) => line,
                         None => {
-                            series.push((label, Vec::new()));
+                            series.push(plots::EpochSeries { strategy: strategy.into(), task: d, points: Vec::new() });
                             series.last_mut().expect("just pushed")
                         }
                     };
-                    line.1.push((f64::from(config.epochs), point.post));
+                    line.points.push((f64::from(config.epochs), point.post));
                 }
             }
             if series.is_empty() {
                 return Ok(lines);
             }
-            for (_, points) in &mut series {
-                points.sort_by(|p, q| p.0.total_cmp(&q.0));
+            for line in &mut series {
+                line.points.sort_by(|p, q| p.0.total_cmp(&q.0));
             }
             plots::scores_against_epochs(&series, title, &dir.join(name))?;
             lines.push(format!("{title}: ![{name}](figures/{name}.png)"));

@@ -132,6 +132,8 @@ struct Line {
     label: String,
     color: RGBColor,
     points: Vec<(f64, f64)>,
+    /// Dashed, for a second strategy where colour already tells the tasks apart.
+    dashed: bool,
 }
 
 /// A shaded band of y over x (min and max over seeds): (x, low, high) points.
@@ -194,15 +196,24 @@ where
     }
     for line in &c.lines {
         let color = line.color;
-        let drawn = if c.markers {
-            chart.draw_series(LineSeries::new(line.points.iter().copied(), color.filled().stroke_width(2)).point_size(4))
+        if c.markers {
+            // Hollow dots for dashed lines: told apart where a line has one point.
+            let dot = if line.dashed { color.stroke_width(2) } else { color.filled() };
+            chart.draw_series(line.points.iter().map(|&p| Circle::new(p, 4, dot))).map_err(err)?;
+        }
+        let points = line.points.iter().copied();
+        let drawn = if line.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 8, 5, color.stroke_width(2)))
         } else {
-            chart.draw_series(LineSeries::new(line.points.iter().copied(), color.stroke_width(2)))
+            chart.draw_series(LineSeries::new(points, color.stroke_width(2)))
         };
-        drawn
-            .map_err(err)?
-            .label(line.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        // The legend's sample in two strokes, with a gap between them when dashed.
+        let (first_end, second_start) = if line.dashed { (8, 12) } else { (10, 10) };
+        drawn.map_err(err)?.label(line.label.as_str()).legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (first_end, 0)], color.stroke_width(2))
+                + PathElement::new(vec![(second_start, 0), (20, 0)], color.stroke_width(2))
+        });
     }
     chart
         .configure_series_labels()
@@ -221,6 +232,7 @@ pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotR
         label: label.into(),
         color,
         points: epochs.iter().map(|e| (f64::from(e.epoch), f(e))).collect(),
+        dashed: false,
     };
     let chart = LineChart {
         title,
@@ -244,6 +256,7 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
             label: label.clone(),
             color: series_color(i),
             points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect(),
+            dashed: false,
         })
         .collect();
     let chart = LineChart {
@@ -265,6 +278,7 @@ pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Pat
         label: label.into(),
         color,
         points: records.iter().map(|r| (r.task_x, f(r))).collect(),
+        dashed: false,
     };
     let chart = LineChart {
         title,
@@ -286,11 +300,17 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
         x_desc: "target velocity",
         y_desc: "score (mean return)",
         lines: vec![
-            Line { label: "mean before adaptation".into(), color: GREY, points: band.iter().map(|b| (b.task_x, b.pre)).collect() },
+            Line {
+                label: "mean before adaptation".into(),
+                color: GREY,
+                points: band.iter().map(|b| (b.task_x, b.pre)).collect(),
+                dashed: false,
+            },
             Line {
                 label: "mean after adaptation (band: the seeds' range)".into(),
                 color: BLUE,
                 points: band.iter().map(|b| (b.task_x, b.post)).collect(),
+                dashed: false,
             },
         ],
         shade_x: Some((0.0, top)),
@@ -314,7 +334,7 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
     let mut bands = Vec::new();
     for (i, (label, curve)) in series.iter().enumerate() {
         let color = series_color(i);
-        lines.push(Line { label: label.clone(), color, points: curve.iter().map(|p| (p.difficulty, p.post)).collect() });
+        lines.push(Line { label: label.clone(), color, points: curve.iter().map(|p| (p.difficulty, p.post)).collect(), dashed: false });
         bands.push(Band { color, points: curve.iter().map(|p| (p.difficulty, p.post_min, p.post_max)).collect() });
     }
     let chart = LineChart {
@@ -330,12 +350,34 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
 
-/// Seed-mean scores at fixed tasks against N_epoch, one line per strategy and task (the paper's Fig. 9).
-pub fn scores_against_epochs(series: &[(String, Vec<(f64, f64)>)], title: &str, stem: &Path) -> PlotResult {
+/// One strategy's seed-mean score at one task against N_epoch: (N_epoch, score) points.
+pub struct EpochSeries {
+    pub strategy: String,
+    pub task: f64,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Seed-mean scores at fixed tasks against N_epoch, one line per strategy and
+/// task (the paper's Fig. 9): a colour per task, solid for the first strategy
+/// and dashed for the others, so a task's strategies sit side by side.
+pub fn scores_against_epochs(series: &[EpochSeries], title: &str, stem: &Path) -> PlotResult {
+    let (mut tasks, mut strategies): (Vec<f64>, Vec<&str>) = (Vec::new(), Vec::new());
+    for s in series {
+        if !tasks.contains(&s.task) {
+            tasks.push(s.task);
+        }
+        if !strategies.contains(&s.strategy.as_str()) {
+            strategies.push(&s.strategy);
+        }
+    }
     let lines = series
         .iter()
-        .enumerate()
-        .map(|(i, (label, points))| Line { label: label.clone(), color: series_color(i), points: points.clone() })
+        .map(|s| Line {
+            label: format!("{}, at {}", s.strategy, s.task),
+            color: series_color(tasks.iter().position(|&t| t == s.task).expect("listed above")),
+            points: s.points.clone(),
+            dashed: strategies[0] != s.strategy,
+        })
         .collect();
     let chart = LineChart {
         title,
@@ -344,7 +386,7 @@ pub fn scores_against_epochs(series: &[(String, Vec<(f64, f64)>)], title: &str, 
         lines,
         shade_x: None,
         bands: Vec::new(),
-        legend: SeriesLabelPosition::LowerRight,
+        legend: SeriesLabelPosition::MiddleRight,
         markers: true,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
