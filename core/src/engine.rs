@@ -276,19 +276,29 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         let mut pools = [Pool { part: 0, weighting: Weighting::Area }; TASKS];
         let pools = &mut pools[..n];
         self.assign_pools(covers, pools);
-        // One sort of keys groups each pool's draws in increasing order, so a single
-        // sweep per pool places all of them.
         let mut keys: Vec<DrawKey, TASKS> = Vec::new();
         for (slot, pool) in pools.iter().enumerate() {
             let pushed = keys.push(DrawKey::new(pool.index(), self.rng.next_bits53(), slot));
             debug_assert!(pushed.is_ok(), "one key per slot, n ≤ TASKS");
         }
-        keys.sort_unstable();
         let mut bins = [0u16; TASKS];
-        for run in keys.chunk_by(|a, b| a.pool() == b.pool()) {
-            let pool = pools[run[0].slot()];
-            let cover = &covers[pool.part as usize];
-            cover.choose_bins(cover.masses.resolve(pool.weighting), &self.table.p, run, &mut bins);
+        if self.space.dim() == 1 {
+            // At most 64 bins: each draw counts its own, in any order.
+            for index in 0..MAX_POOLS {
+                let Some(pool) = pools.iter().find(|p| p.index() == index) else { continue };
+                let cover = &covers[pool.part as usize];
+                let of_pool = keys.iter().filter(|k| k.pool() == index);
+                cover.choose_bins_1d(cover.masses.resolve(pool.weighting), &self.table.p, of_pool, &mut bins);
+            }
+        } else {
+            // One sort of keys groups each pool's draws in increasing order, so a single
+            // sweep per pool over its (up to 4096) bins places all of them.
+            keys.sort_unstable();
+            for run in keys.chunk_by(|a, b| a.pool() == b.pool()) {
+                let pool = pools[run[0].slot()];
+                let cover = &covers[pool.part as usize];
+                cover.choose_bins(cover.masses.resolve(pool.weighting), &self.table.p, run, &mut bins);
+            }
         }
         for (&bin, pool) in bins[..n].iter().zip(pools.iter()) {
             let task = covers[pool.part as usize].point_in(&self.space, bin as usize, &mut self.rng);

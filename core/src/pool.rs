@@ -284,6 +284,40 @@ impl Cover {
         }
     }
 
+    /// [`Cover::choose_bins`] for a 1D cover, with the same bins, from keys in
+    /// any order: each draw's bin is the first whose cumulative weight exceeds
+    /// its unit·total, which is the number of bins whose cumulative weight does
+    /// not (the cumulative weights never fall). Counting has no branch to
+    /// mispredict and needs no sort, where the sweep's merge of keys and bins
+    /// branches on every step.
+    pub(crate) fn choose_bins_1d<'k>(
+        &self,
+        (weighting, total): (Weighting, f64),
+        p: &[f64],
+        keys: impl Iterator<Item = &'k DrawKey>,
+        bins: &mut [u16],
+    ) {
+        debug_assert!(!self.two_d);
+        let mut cumulative = [0.0; MAX_BINS_PER_AXIS];
+        let (mut sum, mut last) = (0.0, None);
+        for k in self.first..self.end {
+            let w = self.weight(weighting, p, k, k, 0);
+            // The sweep's sum skips w = 0; adding +0 to a sum ≥ 0 changes no bit either.
+            sum += w;
+            cumulative[k - self.first] = sum;
+            if w > 0.0 {
+                last = Some(k as u16);
+            }
+        }
+        let cumulative = &cumulative[..self.end.saturating_sub(self.first)];
+        for &key in keys {
+            let target = key.unit() * total;
+            let below = cumulative.iter().map(|&c| usize::from(c <= target)).sum::<usize>();
+            // Rounding can leave a draw at the very top of the range: it belongs to the last bin.
+            bins[key.slot()] = if below < cumulative.len() { (self.first + below) as u16 } else { last.unwrap_or(0) };
+        }
+    }
+
     /// A point uniform in bin b ∩ pool: b ∩ outer box minus b ∩ inner box,
     /// split into at most four disjoint rectangles (1D: two intervals) and
     /// drawn from by measure. Consumes one unit for the piece when more than
@@ -423,6 +457,71 @@ mod tests {
         assert_eq!(masses(done, Part::Region(Region::Middle)).area, 0.0);
         let easy = masses(done, Part::Region(Region::Easy));
         assert!((easy.area - 6.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn counting_places_every_1d_draw_in_the_bin_the_sweep_does() {
+        // Random regions, p (a third of the bins at 0, so zero-weight bins sit
+        // inside pools), parts and weightings over both 1D kinds, with units up to
+        // 1 − 2⁻⁵³ (the top of the range): the count on unsorted keys and the
+        // sweep on sorted keys must agree on every draw.
+        let mut rng = Pcg32::from_seed_u64(7);
+        let spaces = [
+            Space::new(&Config::paper_velocity()),
+            Space::new(&Config { kind: SpaceKind::Symmetric1D, tau_min: -3.0, ..Config::paper_velocity() }),
+            Space::new(&Config { tau_max: 0.25, ..Config::paper_velocity() }),
+        ];
+        let parts = [
+            Part::Whole,
+            Part::Region(Region::Easy),
+            Part::Region(Region::Middle),
+            Part::Region(Region::Difficult),
+            Part::MiddleSide { positive: true },
+            Part::MiddleSide { positive: false },
+        ];
+        // Exact ties first: bins 0.25 wide over [0, 2], so the cumulative areas are
+        // exactly 0.25·(k + 1), and unit m/8 draws target 0.25·m, the end of bin m − 1:
+        // a draw on a bin's end belongs to the next bin.
+        let space = Space::new(&Config { tau_max: 2.0, bin_width: 0.25, ..Config::paper_velocity() });
+        let cover = Cover::new(&space, Shape::of(&space, regions(9.0, 9.0, 2.0), Part::Whole), &[0.125; 8]);
+        assert_eq!(cover.masses.area, 2.0);
+        let ties: [DrawKey; 8] = core::array::from_fn(|m| DrawKey::new(0, (m as u64) << (DrawKey::UNIT_BITS - 3), m));
+        let (mut counted, mut swept) = ([u16::MAX; 8], [u16::MAX; 8]);
+        cover.choose_bins_1d(cover.masses.resolve(Weighting::Area), &[0.125; 8], ties.iter(), &mut counted);
+        cover.choose_bins(cover.masses.resolve(Weighting::Area), &[0.125; 8], &ties, &mut swept);
+        assert_eq!((counted, swept), ([0, 1, 2, 3, 4, 5, 6, 7], [0, 1, 2, 3, 4, 5, 6, 7]));
+
+        let mut compared = 0;
+        for trial in 0..3000 {
+            let space = &spaces[trial % spaces.len()];
+            let (nx, _) = space.shape();
+            let mut p = [0.0; 64];
+            for q in &mut p[..nx] {
+                *q = if rng.next_unit() < 1.0 / 3.0 { 0.0 } else { rng.next_unit() };
+            }
+            let d_max = space.difficulty_range().1;
+            let m1 = rng.next_unit() * 1.1 * d_max;
+            let m2 = m1 + rng.next_unit() * 0.3 * d_max;
+            let part = parts[(rng.next_bits53() % parts.len() as u64) as usize];
+            let cover = Cover::new(space, Shape::of(space, regions(m1, m2, d_max), part), &p[..nx]);
+            let wanted = if rng.next_unit() < 0.5 { Weighting::Area } else { Weighting::Priority };
+            let resolved = cover.masses.resolve(wanted);
+            if resolved.1 <= 0.0 {
+                continue; // an empty pool takes no draws
+            }
+            let keys: [DrawKey; 40] = core::array::from_fn(|slot| {
+                let bits = if slot == 0 { (1 << DrawKey::UNIT_BITS) - 1 } else { rng.next_bits53() };
+                DrawKey::new(1, bits, slot)
+            });
+            let (mut counted, mut swept) = ([u16::MAX; 40], [u16::MAX; 40]);
+            cover.choose_bins_1d(resolved, &p[..nx], keys.iter(), &mut counted);
+            let mut sorted = keys;
+            sorted.sort_unstable();
+            cover.choose_bins(resolved, &p[..nx], &sorted, &mut swept);
+            assert_eq!(counted, swept, "trial {trial}: {part:?} {wanted:?} m1 {m1} m2 {m2}");
+            compared += 1;
+        }
+        assert!(compared > 2000, "{compared} pools compared");
     }
 
     #[test]
