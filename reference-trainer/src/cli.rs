@@ -366,13 +366,10 @@ pub(crate) fn open_run(args: &TrainArgs) -> CliResult<(RunLock, State)> {
 /// A fresh run of `config` in the folder `out`, which must hold no checkpoint; locked.
 pub(crate) fn new_run(out: &Path, config: RunConfig) -> CliResult<(RunLock, State)> {
     let files = RunFiles::new(out);
-    if files.checkpoint.exists() {
-        return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
-    }
     config.validate()?;
     fs::create_dir_all(out).map_err(io(out))?;
     let lock = RunLock::take(out)?;
-    // Checked again under the lock: another process may have started this run meanwhile.
+    // Checked under the lock, so that no other process can start this run meanwhile.
     if files.checkpoint.exists() {
         return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
     }

@@ -109,6 +109,10 @@ fn a_run_another_process_writes_is_refused_and_left_as_it_was() {
     assert_eq!(rmrl_gts(&["train", "--resume", "--out", partial_s]).0, 0);
     assert_eq!(rmrl_gts(&["eval", "--run", finished_s, "--stride", "100"]).0, 0);
     assert!(finished.join("summary.json").exists());
+    // A fresh run into a folder that holds one is refused, with the way out.
+    let before = files_of(&finished);
+    refused(&[&["train", "--out", finished_s][..], &TINY].concat(), "holds a run: pass --resume or choose another --out");
+    assert!(files_of(&finished) == before, "a refused train changed the run");
 }
 
 #[test]
