@@ -1,4 +1,4 @@
-//! The `rmrl-gts` command line: `train` and `eval`.
+//! The `rmrl-gts` command line: its subcommands, the run folder they share, and its files.
 
 use crate::campaign::{self, CampaignArgs};
 use crate::env::EnvKind;
