@@ -312,7 +312,8 @@ fn parse_checkpoint(files: &RunFiles) -> CliResult<Checkpoint> {
 /// campaign started twice, a cluster's retry beside a task it lost sight of) is
 /// refused instead of interleaving its rows and checkpoints with the first's.
 /// It is flock(2) on the folder itself: no lock file to leave behind or commit,
-/// and the kernel lets go when the process ends, however it ends.
+/// and the kernel lets go when the process ends, however it ends. Where the file
+/// system has no flock, the run goes on unguarded, with a warning.
 pub(crate) struct RunLock {
     _folder: fs::File,
 }
@@ -327,7 +328,12 @@ impl RunLock {
                 "{}: another rmrl-gts process is writing this run (train, eval, plot or campaign): let it end or stop it first",
                 dir.display()
             )),
-            Err(fs::TryLockError::Error(e)) => Err(format!("{}: cannot lock the run folder: {e}", dir.display())),
+            // A file system without flock (some cluster mounts) must not stop the run:
+            // nothing else can fail a non-blocking flock on an open folder.
+            Err(fs::TryLockError::Error(e)) => {
+                eprintln!("warning: {}: the run folder cannot be locked ({e}): make sure no other process writes it", dir.display());
+                Ok(RunLock { _folder: folder })
+            }
         }
     }
 }
