@@ -5,8 +5,9 @@
 
 use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
+use crate::plots::seeds;
 use crate::run_config::{RunConfig, StrategyName, WeightName};
-use crate::stats::{Direction, Paired, Verdict, paired};
+use crate::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
 use serde::Serialize;
 
 /// Where no test velocity up to 5.0 scores below 0, "the smallest v with a
@@ -273,7 +274,8 @@ impl Report {
             "{}, training box {box_name}, N_epoch {}: {c} against {b}, seeds {:?}.\n\
              Ours: the metric of the per-task mean over seeds (SPEC §8). {paper}.\n\
              Differences are {c} − {b} per seed (same seed, same evaluation streams); the interval is a\n\
-             95% percentile bootstrap of their mean; the verdict is SPEC §8's. Beside it, p is the exact\n\
+             95% percentile bootstrap of their mean, drawn from {MIN_INTERVAL_SEEDS} seeds on (below, it is only their\n\
+             range, and nothing is settled); the verdict is SPEC §8's. Beside it, p is the exact\n\
              one-sided sign-flip test's in the paper's direction: the share of the 2ⁿ sign choices for the\n\
              n differences whose sum goes at least as far that way (never below 1/2ⁿ: 1/32 for five seeds).\n\n\
              | metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | sign-flip p | verdict |\n\
@@ -290,12 +292,12 @@ impl Report {
                 _ => paper(|p| p.rmrl_gts),
             };
             let differences: Vec<String> = row.stats.differences.iter().map(|d| format!("{d:+.2}")).collect();
+            let n = row.stats.differences.len();
             let interval = if row.stats.interval_low.is_nan() {
-                "— (one seed)".into()
+                format!("— ({})", seeds(n))
             } else {
                 format!("[{:+.2}, {:+.2}]", row.stats.interval_low, row.stats.interval_high)
             };
-            let n = row.stats.differences.len();
             let (agreeing, p, verdict) = match row.verdict() {
                 Some(v) => (format!("{} of {n}", row.stats.agreeing_seeds), sign_flip_text(row.stats.sign_flip_p, n), v.label()),
                 None => ("—".into(), "—".into(), "no claim"),
@@ -372,17 +374,19 @@ mod tests {
     #[test]
     fn fig6s_claim_is_judged_against_each_approach_and_maml_on_high_velocities_only() {
         let row = |report: &Report, metric: &str| report.rows.iter().find(|r| r.metric == metric).unwrap().clone();
-        // RMRL-GTS 3, 1, 2 above Approach II on v ≥ 1.5 (8 of the 11 tasks), the same below.
-        let report =
-            compare(velocity_runs(StrategyName::Approach2, &[0.0; 3], 0.0), velocity_runs(StrategyName::RmrlGts, &[3.0, 1.0, 2.0], 0.0))
-                .unwrap();
+        // RMRL-GTS 3, 1, 2, 2 above Approach II on v ≥ 1.5 (8 of the 11 tasks), the same below.
+        let report = compare(
+            velocity_runs(StrategyName::Approach2, &[0.0; 4], 0.0),
+            velocity_runs(StrategyName::RmrlGts, &[3.0, 1.0, 2.0, 2.0], 0.0),
+        )
+        .unwrap();
         let high = row(&report, "mean_1.5_5");
-        assert_eq!(high.stats.differences, vec![3.0, 1.0, 2.0]);
+        assert_eq!(high.stats.differences, vec![3.0, 1.0, 2.0, 2.0]);
         assert_eq!((high.baseline, high.candidate), (0.0, 2.0));
         assert_eq!(high.verdict(), Some(Verdict::Reproduced));
         assert!(report.rows.iter().filter(|r| r.metric != "mean_1.5_5").all(|r| r.verdict().is_none()), "Table 2 is on MAML only");
         let markdown = report.markdown();
-        assert!(markdown.contains("| mean_1.5_5 | — | higher (Fig. 6) | 0.00 | 2.00 | +3.00 +1.00 +2.00 | 3 of 3 |"), "{markdown}");
+        assert!(markdown.contains("| mean_1.5_5 | — | higher (Fig. 6) | 0.00 | 2.00 | +3.00 +1.00 +2.00 +2.00 | 4 of 4 |"), "{markdown}");
         assert!(markdown.contains("Paper: Fig. 6, Ant-Vel at N_epoch 200, a direction without numbers."), "{markdown}");
         // Against MAML both the table's claims and Fig. 6's stand: RMRL-GTS 0.5 higher below
         // v = 1.5 and 0.5 lower from there does not reproduce Fig. 6's.

@@ -70,7 +70,7 @@ pub struct Paired {
     /// Seeds whose difference has the claimed sign.
     pub agreeing_seeds: usize,
     /// The 95% percentile-bootstrap interval of the mean difference; NaN with
-    /// fewer than two seeds, where no interval exists.
+    /// fewer than [`MIN_INTERVAL_SEEDS`], where it would only be the range.
     pub interval_low: f64,
     pub interval_high: f64,
     /// The exact one-sided sign-flip p-value in the claimed direction ([`sign_flip_p`]).
@@ -79,12 +79,22 @@ pub struct Paired {
     pub verdict: Verdict,
 }
 
+/// The fewest seeds whose bootstrap interval says more than their signs do.
+/// With n seeds a resample repeats the smallest difference n times with
+/// probability n⁻ⁿ; for n ≤ 3 that is at least 1/27, above 2.5%, so the 2.5% and
+/// 97.5% quantiles are the smallest and the largest difference: the interval is
+/// their range, which excludes 0 exactly when every seed agrees in sign (two of
+/// two seeds would be "reproduced" where a sign-flip test gives p = 1/4). Below
+/// this count no interval is drawn and no claim is settled.
+pub const MIN_INTERVAL_SEEDS: usize = 4;
+
 /// Compares per-seed values (`baseline[i]` and `candidate[i]` from seed i).
 pub fn paired(baseline: &[f64], candidate: &[f64], claim: Direction) -> Paired {
     assert_eq!(baseline.len(), candidate.len(), "paired values come in pairs");
     let differences: Vec<f64> = candidate.iter().zip(baseline).map(|(c, b)| c - b).collect();
     let mean_difference = mean(&differences);
-    let (interval_low, interval_high) = bootstrap_interval(&differences, BOOTSTRAP_RESAMPLES);
+    let (interval_low, interval_high) =
+        if differences.len() < MIN_INTERVAL_SEEDS { (f64::NAN, f64::NAN) } else { bootstrap_interval(&differences, BOOTSTRAP_RESAMPLES) };
     let excludes_zero = interval_low > 0.0 || interval_high < 0.0;
     let verdict = match (claim.agrees(mean_difference), excludes_zero) {
         (true, true) => Verdict::Reproduced,
@@ -184,10 +194,26 @@ mod tests {
     }
 
     #[test]
-    fn one_seed_gives_no_interval_and_never_a_reproduction() {
-        let p = paired(&[-10.0], &[-5.0], Direction::Higher);
-        assert!(p.interval_low.is_nan() && p.interval_high.is_nan());
-        assert_eq!(p.verdict, Verdict::SameDirectionNotSettled);
+    fn fewer_than_four_seeds_give_no_interval_and_never_a_reproduction() {
+        for n in 1..MIN_INTERVAL_SEEDS {
+            let candidate: Vec<f64> = (1..=n).map(|i| i as f64).collect();
+            let p = paired(&vec![0.0; n], &candidate, Direction::Higher);
+            assert_eq!(p.agreeing_seeds, n);
+            assert!(p.interval_low.is_nan() && p.interval_high.is_nan(), "{n} seeds");
+            assert_eq!(p.verdict, Verdict::SameDirectionNotSettled, "{n} seeds");
+        }
+        // From four seeds on the interval exists, and here excludes 0.
+        assert_eq!(paired(&[0.0; 4], &[1.0, 2.0, 3.0, 4.0], Direction::Higher).verdict, Verdict::Reproduced);
+    }
+
+    #[test]
+    fn below_four_seeds_the_percentile_interval_is_the_range() {
+        // Why MIN_INTERVAL_SEEDS is 4: at n = 3 the bootstrap's 2.5% and 97.5%
+        // quantiles are the extreme differences (each all-repeat resample has
+        // probability 1/27 > 2.5%); at n = 4 (1/256) they lie strictly inside.
+        assert_eq!(bootstrap_interval(&[1.0, 2.0, 7.0], BOOTSTRAP_RESAMPLES), (1.0, 7.0));
+        let (lo, hi) = bootstrap_interval(&[1.0, 2.0, 3.0, 7.0], BOOTSTRAP_RESAMPLES);
+        assert!(1.0 < lo && hi < 7.0, "[{lo}, {hi}]");
     }
 
     #[test]
