@@ -136,6 +136,13 @@ struct Line {
     dashed: bool,
 }
 
+impl Line {
+    /// A solid line: every chart's but Fig. 9's.
+    fn solid(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Line {
+        Line { label: label.into(), color, points, dashed: false }
+    }
+}
+
 /// A shaded band of y over x (min and max over seeds): (x, low, high) points.
 struct Band {
     color: RGBColor,
@@ -228,11 +235,8 @@ where
 
 /// Mean pre- and post-adaptation return per epoch.
 pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotResult {
-    let line = |label: &str, color, f: fn(&EpochRecord) -> f64| Line {
-        label: label.into(),
-        color,
-        points: epochs.iter().map(|e| (f64::from(e.epoch), f(e))).collect(),
-        dashed: false,
+    let line = |label: &str, color, f: fn(&EpochRecord) -> f64| {
+        Line::solid(label, color, epochs.iter().map(|e| (f64::from(e.epoch), f(e))).collect())
     };
     let chart = LineChart {
         title,
@@ -252,11 +256,8 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
     let lines = series
         .iter()
         .enumerate()
-        .map(|(i, (label, epochs))| Line {
-            label: label.clone(),
-            color: series_color(i),
-            points: epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect(),
-            dashed: false,
+        .map(|(i, (label, epochs))| {
+            Line::solid(label.clone(), series_color(i), epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect())
         })
         .collect();
     let chart = LineChart {
@@ -274,12 +275,8 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
 
 /// Score per target velocity, before and after adaptation, training range shaded.
 pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Path) -> PlotResult {
-    let line = |label: &str, color, f: fn(&EvalRecord) -> f64| Line {
-        label: label.into(),
-        color,
-        points: records.iter().map(|r| (r.task_x, f(r))).collect(),
-        dashed: false,
-    };
+    let line =
+        |label: &str, color, f: fn(&EvalRecord) -> f64| Line::solid(label, color, records.iter().map(|r| (r.task_x, f(r))).collect());
     let chart = LineChart {
         title,
         x_desc: "target velocity",
@@ -300,18 +297,8 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
         x_desc: "target velocity",
         y_desc: "score (mean return)",
         lines: vec![
-            Line {
-                label: "mean before adaptation".into(),
-                color: GREY,
-                points: band.iter().map(|b| (b.task_x, b.pre)).collect(),
-                dashed: false,
-            },
-            Line {
-                label: "mean after adaptation (band: the seeds' range)".into(),
-                color: BLUE,
-                points: band.iter().map(|b| (b.task_x, b.post)).collect(),
-                dashed: false,
-            },
+            Line::solid("mean before adaptation", GREY, band.iter().map(|b| (b.task_x, b.pre)).collect()),
+            Line::solid("mean after adaptation (band: the seeds' range)", BLUE, band.iter().map(|b| (b.task_x, b.post)).collect()),
         ],
         shade_x: Some((0.0, top)),
         bands: vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }],
@@ -334,7 +321,7 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
     let mut bands = Vec::new();
     for (i, (label, curve)) in series.iter().enumerate() {
         let color = series_color(i);
-        lines.push(Line { label: label.clone(), color, points: curve.iter().map(|p| (p.difficulty, p.post)).collect(), dashed: false });
+        lines.push(Line::solid(label.clone(), color, curve.iter().map(|p| (p.difficulty, p.post)).collect()));
         bands.push(Band { color, points: curve.iter().map(|p| (p.difficulty, p.post_min, p.post_max)).collect() });
     }
     let chart = LineChart {

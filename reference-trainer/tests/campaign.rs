@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{BIN, scratch};
+use common::{BIN, hold, scratch};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -216,8 +216,7 @@ fn status_and_stages_report_and_limit_what_is_done() {
     assert!(report.contains("Unfinished, in campaign order: rmrl_gts/seed0 (0/8), rmrl_gts/seed1 (0/8)."), "{report}");
 
     // A run another process holds (this test, as a second campaign would) is refused and left alone.
-    let held = std::fs::File::open(out.join("runs/uniform/seed0")).unwrap();
-    held.lock().unwrap();
+    let held = hold(&out.join("runs/uniform/seed0"));
     let before = contents(&out);
     let output = campaign(&plan, &out, &["--last-stage", "0"]).stderr(Stdio::piped()).output().unwrap();
     assert!(!output.status.success());

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{BIN, scratch};
+use common::{BIN, hold, scratch};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -87,14 +87,7 @@ fn a_run_another_process_writes_is_refused_and_left_as_it_was() {
     let finished = trained("held-finished", "4", &[]);
     let fresh = scratch("held-fresh");
     // This test holds the three folders, as a trainer writing them would.
-    let held: Vec<std::fs::File> = [&partial, &finished, &fresh]
-        .iter()
-        .map(|dir| {
-            let folder = std::fs::File::open(dir).unwrap();
-            folder.lock().unwrap();
-            folder
-        })
-        .collect();
+    let held = [&partial, &finished, &fresh].map(|dir| hold(dir));
     let before: Vec<_> = [&partial, &finished, &fresh].map(|d| files_of(d)).into();
     let (partial_s, finished_s, fresh_s) = (partial.to_str().unwrap(), finished.to_str().unwrap(), fresh.to_str().unwrap());
     let writing = "another rmrl-gts process is writing this run";

@@ -17,6 +17,14 @@ pub fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// Holds the run folder `dir` as a trainer writing it does (flock on the folder),
+/// until the returned file is dropped.
+pub fn hold(dir: &Path) -> std::fs::File {
+    let folder = std::fs::File::open(dir).unwrap();
+    folder.lock().unwrap();
+    folder
+}
+
 /// Copies the tree under `from` to `to`, creating `to`.
 pub fn copy_tree(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
