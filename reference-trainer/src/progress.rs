@@ -1,7 +1,7 @@
 //! The progress of a training job in epochs: a bar on a terminal, a line per
 //! checkpoint in a log.
 
-use indicatif::{HumanDuration, ProgressBar, ProgressState, ProgressStyle};
+use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 use std::borrow::Cow;
 use std::time::Duration;
 
@@ -22,6 +22,13 @@ fn eta(elapsed: Duration, start: u64, position: u64, total: u64) -> Option<Durat
     Some(elapsed.mul_f64(total.saturating_sub(position) as f64 / trained as f64))
 }
 
+/// `d` as hours:minutes:seconds, in the bar and in the log alike: whole units
+/// (indicatif's `HumanDuration`) said "3 hours" for 2 h 36 min.
+fn clock(d: Duration) -> String {
+    let s = d.as_secs();
+    format!("{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+}
+
 impl EpochBar {
     /// A bar at `done` of `total` epochs; `what` names them ("epochs of the campaign").
     pub(crate) fn new(total: u64, done: u64, what: &str) -> Result<Self, String> {
@@ -30,11 +37,8 @@ impl EpochBar {
             "eta_measured",
             move |state: &ProgressState, out: &mut dyn std::fmt::Write| {
                 let _ = match eta(state.elapsed(), done, state.pos(), state.len().unwrap_or(0)) {
-                    Some(left) => {
-                        let s = left.as_secs();
-                        write!(out, "{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
-                    }
-                    None => write!(out, "--:--:--"),
+                    Some(left) => out.write_str(&clock(left)),
+                    None => out.write_str("--:--:--"),
                 };
             },
         );
@@ -69,8 +73,8 @@ impl EpochBar {
             let who = if prefix.is_empty() { String::new() } else { format!("{prefix}: ") };
             let (position, total) = (self.bar.position(), self.bar.length().unwrap_or(0));
             let elapsed = self.bar.elapsed();
-            let left = eta(elapsed, self.start, position, total).map_or("unknown".into(), |d| format!("about {}", HumanDuration(d)));
-            eprintln!("{who}{line} [{position}/{total} epochs, {} elapsed, {left} left]", HumanDuration(elapsed));
+            let left = eta(elapsed, self.start, position, total).map_or("unknown".into(), |d| format!("about {}", clock(d)));
+            eprintln!("{who}{line} [{position}/{total} epochs, {} elapsed, {left} left]", clock(elapsed));
         }
     }
 }
@@ -86,5 +90,12 @@ mod tests {
         assert_eq!(eta(Duration::from_secs(50), 0, 6000, 6000), Some(Duration::ZERO));
         // Nothing trained yet: no pace to go by.
         assert_eq!(eta(Duration::from_secs(50), 3900, 3900, 6000), None);
+    }
+
+    #[test]
+    fn clock_keeps_minutes_and_seconds_past_the_hour() {
+        assert_eq!(clock(Duration::from_secs(2 * 3600 + 36 * 60 + 5)), "02:36:05");
+        assert_eq!(clock(Duration::from_millis(59_999)), "00:00:59");
+        assert_eq!(clock(Duration::from_secs(100 * 3600)), "100:00:00");
     }
 }
