@@ -458,16 +458,16 @@ fn status(plan: &Plan, runs: &[PlannedRun], found: &[Progress]) -> CliResult<Str
     let finished = found.iter().filter(|p| **p == Progress::Evaluated).count();
     writeln!(out, "\n{finished} of {} runs finished and evaluated; {} to train, {to_evaluate} to evaluate.", runs.len(), unfinished.len())
         .map_err(err)?;
-    let hours = |s: Option<f64>| s.map_or("not measured yet".into(), |s| format!("about {:.2} h", s / 3600.0));
+    let hours = |s: f64| format!("about {:.2} h", s / 3600.0);
     let (epochs, seconds) = stages.values().fold((0, Some(0.0)), |(e, s), &(le, ls)| (e + le, s.zip(ls).map(|(a, b)| a + b)));
     let estimate = match seconds {
-        Some(s) => format!("about {:.2} h of training at the measured epoch times, plus the evaluations", s / 3600.0),
+        Some(s) => format!("{} of training at the measured epoch times, plus the evaluations", hours(s)),
         None => "no epoch of this plan is measured yet, so no estimate".into(),
     };
     writeln!(out, "{epochs} epochs left: {estimate}.").map_err(err)?;
     if stages.len() > 1 {
         for (stage, &(left, seconds)) in &stages {
-            writeln!(out, "- stage {stage}: {left} epochs, {}", hours(seconds)).map_err(err)?;
+            writeln!(out, "- stage {stage}: {left} epochs, {}", seconds.map_or("not measured yet".into(), hours)).map_err(err)?;
         }
     }
     if !unfinished.is_empty() {
