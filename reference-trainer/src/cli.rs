@@ -532,6 +532,10 @@ pub fn paired(args: &PairedArgs) -> CliResult<report::Report> {
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> CliResult<()> {
+    crate::simd::SimdPath::init()?;
+    if let Some(note) = crate::simd::SimdPath::bits_warning() {
+        eprintln!("{note}");
+    }
     match cli.command {
         Command::Train(args) => {
             let state = train(&args)?;

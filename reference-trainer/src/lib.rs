@@ -13,7 +13,9 @@
 //!   [`env`](mod@env) 2D navigation and the MuJoCo velocity tasks; [`seeds`] the random
 //!   streams.
 //! - **Numerics**: [`linalg`] (matrices, GEMM dispatch, CPU-specific batch
-//!   passes) and its AVX-512 kernel for 64-wide products.
+//!   passes), its kernels for 64-wide products, and [`simd`]: the CPU path of
+//!   the process and the canonical operation order that makes every path
+//!   compute the same bits.
 //! - **App**: [`cli`] (the `rmrl-gts` commands), [`campaign`] (a paper
 //!   experiment as a plan of runs), [`run_config`] (a run's configuration),
 //!   [`eval`] (SPEC §8's evaluation and metrics), [`stats`] and [`report`]
@@ -34,5 +36,6 @@ pub mod report;
 pub mod rollout;
 pub mod run_config;
 pub mod seeds;
+pub mod simd;
 pub mod stats;
 pub mod trainer;

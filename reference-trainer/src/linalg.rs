@@ -3,8 +3,9 @@
 //!
 //! matrixmultiply takes arbitrary strides, so transposed operands cost nothing:
 //! a `View` is a matrix or its transpose over borrowed data. f32 products with
-//! 64-column outputs go to `kernel64` instead where the CPU has AVX-512, and
-//! products with a side of at most 4 to vectorised loops (`skinny`).
+//! 64-column outputs go to `kernel64` instead, and products with a side of at
+//! most 4 to vectorised loops (`skinny`). Each of the three computes in the
+//! canonical order that `simd` defines, so every CPU path gives the same bits.
 
 use crate::kernel64;
 use std::fmt::Debug;
@@ -121,8 +122,8 @@ unsafe fn dgemm(
     unsafe { matrixmultiply::dgemm(m, k, n, alpha, a.ptr, a.rows, a.cols, b.ptr, b.rows, b.cols, beta, c.ptr, c.rows, c.cols) }
 }
 
-/// f32 products: outputs 64 columns wide (the hidden layers') by `kernel64`
-/// where the CPU has AVX-512, everything else by matrixmultiply.
+/// f32 products: outputs 64 columns wide (the hidden layers') by `kernel64`,
+/// everything else by matrixmultiply.
 ///
 /// # Safety
 /// As `Float::gemm_raw`.
@@ -134,10 +135,9 @@ unsafe fn sgemm(
     beta: f32,
     c: Strided<*mut f32>,
 ) {
-    let row_major_64 = n == kernel64::WIDTH && c.rows == n as isize && c.cols == 1;
-    // SAFETY: the caller's contract, and C row-major m × 64 as kernel64 needs.
-    if row_major_64 && unsafe { kernel64::gemm((m, k), alpha, a, b, beta, c.ptr) } {
-        return;
+    if n == kernel64::WIDTH && c.rows == n as isize && c.cols == 1 {
+        // SAFETY: the caller's contract, and C row-major m × 64 as kernel64 needs.
+        return unsafe { kernel64::gemm((m, k), alpha, a, b, beta, c.ptr) };
     }
     // SAFETY: forwarded from the caller's contract.
     unsafe { matrixmultiply::sgemm(m, k, n, alpha, a.ptr, a.rows, a.cols, b.ptr, b.rows, b.cols, beta, c.ptr, c.rows, c.cols) }
@@ -272,10 +272,11 @@ impl<'a, F: Float> View<'a, F> {
     }
 }
 
-/// Defines a generic function over `F: Float` whose loops are compiled twice:
-/// for the baseline target (SSE2, 4 f32 lanes) and for AVX-512 (16 lanes), the
-/// second used where the CPU has it. The same operations in the same order, so
-/// the same results either way; only the vector width differs.
+/// Defines a generic function over `F: Float` whose loops are compiled three
+/// times: for the baseline target (SSE2, 4 f32 lanes), for AVX2 + FMA (8) and
+/// for AVX-512 (16), run on the process's `SimdPath`. The same operations in
+/// the same order, separate multiplies and adds (Rust never fuses them), so the
+/// same results on every path; only the vector width differs.
 macro_rules! any_cpu {
     ($(#[$attr:meta])* $vis:vis fn $name:ident<F: Float>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
         $(#[$attr])*
@@ -288,11 +289,19 @@ macro_rules! any_cpu {
                 portable($($arg),*)
             }
             #[cfg(target_arch = "x86_64")]
-            if $crate::kernel64::available() {
-                // SAFETY: the CPU has AVX-512F.
-                return unsafe { avx512($($arg),*) };
+            #[target_feature(enable = "avx2,fma")]
+            unsafe fn avx2<F: Float>($($arg: $ty),*) $(-> $ret)? {
+                portable($($arg),*)
             }
-            portable($($arg),*)
+            match $crate::simd::SimdPath::active() {
+                // SAFETY: the active path is one the CPU has.
+                #[cfg(target_arch = "x86_64")]
+                $crate::simd::SimdPath::Avx512 => unsafe { avx512($($arg),*) },
+                // SAFETY: as above.
+                #[cfg(target_arch = "x86_64")]
+                $crate::simd::SimdPath::Avx2 => unsafe { avx2($($arg),*) },
+                _ => portable($($arg),*),
+            }
         }
     };
 }
@@ -305,9 +314,12 @@ pub(crate) use any_cpu;
 /// dimension wastes nothing there, so it stays.)
 const SKINNY: usize = 4;
 
-/// C ← α·A·B + β·C, with C row-major `A.rows × B.cols`. With β = 0, C's old
-/// contents are not read.
-pub fn gemm<F: Float>(alpha: F, a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [F]) {
+/// C ← A·B + β·C, with C row-major `A.rows × B.cols`. With β = 0, C's old
+/// contents are not read. There is no α: with α = 1 matrixmultiply's FMA
+/// kernels agree bit for bit whatever their tile shapes (see `simd`), with
+/// other α their edge tiles round differently.
+pub fn gemm<F: Float>(a: View<'_, F>, b: View<'_, F>, beta: F, c: &mut [F]) {
+    let alpha = F::ONE;
     assert_eq!(a.cols, b.rows, "inner dimensions");
     let (m, k, n) = (a.rows, a.cols, b.cols);
     assert!(c.len() >= m * n, "output too small");
@@ -412,7 +424,7 @@ mod tests {
 
     fn matmul<F: Float>(a: View<'_, F>, b: View<'_, F>) -> Mat<F> {
         let mut c = Mat::zeros(a.rows, b.cols);
-        gemm(F::ONE, a, b, F::ZERO, &mut c.data);
+        gemm(a, b, F::ZERO, &mut c.data);
         c
     }
 
@@ -430,8 +442,8 @@ mod tests {
         }
         // A·Bᵀ: 3 × 3, accumulated with β = 1.
         let mut d = Mat::from_vec(3, 3, vec![1.0; 9]);
-        gemm(2.0, a.view(), b.view().t(), 1.0, &mut d.data);
-        assert_eq!(d.row(2)[1], 1.0 + 2.0 * (5.0 * 2.0 + 6.0 * 0.0));
+        gemm(a.view(), b.view().t(), 1.0, &mut d.data);
+        assert_eq!(d.row(2)[1], 1.0 + (5.0 * 2.0 + 6.0 * 0.0));
         // The f32 instance agrees on exactly representable values.
         let a32 = Mat::from_vec(3, 2, a.data.iter().map(|&x| x as f32).collect());
         let b32 = Mat::from_vec(3, 2, b.data.iter().map(|&x| x as f32).collect());
@@ -456,14 +468,68 @@ mod tests {
                 let b = if tb { View::new(&b_data, n, k).t() } else { View::new(&b_data, k, n) };
                 let old: Vec<f64> = (0..m * n).map(|_| next()).collect();
                 let mut c = if beta == 0.0 { vec![f64::NAN; m * n] } else { old.clone() };
-                gemm(0.7, a, b, beta, &mut c);
+                gemm(a, b, beta, &mut c);
                 for i in 0..m {
                     for j in 0..n {
-                        let exact = 0.7 * (0..k).map(|p| a.at(i, p) * b.at(p, j)).sum::<f64>() + beta * old[i * n + j];
+                        let exact = (0..k).map(|p| a.at(i, p) * b.at(p, j)).sum::<f64>() + beta * old[i * n + j];
                         let got = c[i * n + j];
                         assert!((got - exact).abs() < 1e-13, "{m}x{k}x{n} ta {ta} tb {tb}: {got} vs {exact}");
                     }
                 }
+            }
+        }
+    }
+
+    /// The canonical order of a product that matrixmultiply computes (see
+    /// `simd`): per element, fused chains over blocks of `MM_KC` inner indices
+    /// from 0, each added to C in block order; the first block adds β·C.
+    fn blocked_fma_model(a: View<'_, f32>, b: View<'_, f32>, beta: f32, old: &[f32]) -> Vec<f32> {
+        const MM_KC: usize = 256;
+        let (m, k, n) = (a.rows, a.cols, b.cols);
+        let mut c = vec![0.0f32; m * n];
+        for i in 0..m {
+            for j in 0..n {
+                let mut value = None;
+                for start in (0..k).step_by(MM_KC) {
+                    let s = (start..(start + MM_KC).min(k)).fold(0.0f32, |s, p| a.at(i, p).mul_add(b.at(p, j), s));
+                    value = Some(match value {
+                        None if beta == 0.0 => s,
+                        None => beta * old[i * n + j] + s,
+                        Some(c) => c + s,
+                    });
+                }
+                c[i * n + j] = value.unwrap_or(if beta == 0.0 { 0.0 } else { beta * old[i * n + j] });
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn f32_products_matrixmultiply_computes_follow_the_blocked_fma_order_bit_for_bit() {
+        // The shapes that reach matrixmultiply in training: the velocity robots'
+        // output layer forward (rows × 64 · 64 × act) and its weight gradient
+        // (64 × rows · rows × act, rows past one 256 block), with a few others.
+        // Whichever of its kernels this CPU runs (AVX-512 16 × 16, AVX2 + FMA 8 × 8,
+        // NEON) must give these bits; `valgrind` hides AVX-512 to check the second here.
+        let mut seed = 11u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 40) as f32 / (1u64 << 24) as f32) - 0.5
+        };
+        for (m, k, n, ta) in
+            [(2000, 64, 6, false), (4000, 64, 8, false), (64, 4000, 6, true), (64, 1000, 8, true), (37, 300, 13, false), (9, 513, 24, true)]
+        {
+            for beta in [0.0f32, 1.0] {
+                let a_data: Vec<f32> = (0..m * k).map(|_| next()).collect();
+                let b_data: Vec<f32> = (0..k * n).map(|_| next()).collect();
+                let a = if ta { View::new(&a_data, k, m).t() } else { View::new(&a_data, m, k) };
+                let b = View::new(&b_data, k, n);
+                let old: Vec<f32> = (0..m * n).map(|_| next()).collect();
+                let mut c = if beta == 0.0 { vec![f32::NAN; m * n] } else { old.clone() };
+                gemm(a, b, beta, &mut c);
+                let model = blocked_fma_model(a, b, beta, &old);
+                let differ = c.iter().zip(&model).filter(|(x, y)| x.to_bits() != y.to_bits()).count();
+                assert_eq!(differ, 0, "{m}x{k}x{n} (Aᵀ {ta}, β {beta}): {differ} of {} elements differ", m * n);
             }
         }
     }
@@ -473,7 +539,7 @@ mod tests {
         let a = Mat::from_vec(1, 2, vec![1.0f32, 2.0]);
         let b = Mat::from_vec(2, 1, vec![3.0f32, 4.0]);
         let mut c = vec![f32::NAN];
-        gemm(1.0, a.view(), b.view(), 0.0, &mut c);
+        gemm(a.view(), b.view(), 0.0, &mut c);
         assert_eq!(c, vec![11.0]);
     }
 

@@ -6,6 +6,7 @@
 //! Run: `cargo run --release -p rmrl-gts-trainer [--features mujoco] --bin rmrl-gts-bench -- [ENV] [EPOCHS]`
 //! ENV: navigation (default), halfcheetah-vel, ant-vel.
 //!
+//! It prints the numerics path it ran (`RMRL_GTS_SIMD` forces one) and the CPU.
 //! `-- products` instead times the policy's batch products alone on one core
 //! (minimum and median of many calls): the numbers to compare two builds by,
 //! since a single call's minimum hardly moves with the VM's load.
@@ -13,6 +14,7 @@
 use clap::ValueEnum;
 use rmrl_gts_trainer::env::EnvKind;
 use rmrl_gts_trainer::run_config::RunConfig;
+use rmrl_gts_trainer::simd::{SimdPath, cpu_model};
 use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
 
 #[global_allocator]
@@ -108,12 +110,12 @@ fn products() {
         let reps = 300;
         let (hidden, mut z) = (Mat::from_vec(rows, 64, uniform(rows * 64)), vec![0.0; rows * 64]);
         let w = Mat::from_vec(64, 64, uniform(64 * 64));
-        time("gemm rows x 64 x 64", reps, || gemm(1.0, hidden.view(), w.view(), 0.0, black_box(&mut z)));
+        time("gemm rows x 64 x 64", reps, || gemm(hidden.view(), w.view(), 0.0, black_box(&mut z)));
         let mut wz = vec![0.0; 64 * 64];
-        time("gemm 64 x rows x 64", reps, || gemm(1.0, hidden.view().t(), hidden.view(), 0.0, black_box(&mut wz)));
+        time("gemm 64 x rows x 64", reps, || gemm(hidden.view().t(), hidden.view(), 0.0, black_box(&mut wz)));
         let narrow = Mat::from_vec(rows, act_dim, uniform(rows * act_dim));
         let w_out = Mat::from_vec(64, act_dim, uniform(64 * act_dim));
-        time("gemm rows x act x 64", reps, || gemm(1.0, narrow.view(), w_out.view().t(), 0.0, black_box(&mut z)));
+        time("gemm rows x act x 64", reps, || gemm(narrow.view(), w_out.view().t(), 0.0, black_box(&mut z)));
         time("forward", reps, || drop(black_box(policy.forward(&theta, &obs))));
         time("gradient", reps, || drop(black_box(policy.gradient(&theta, obj, fwd))));
         time("hvp", reps, || policy.hvp(&theta, obj, &plain, &v, &mut s, black_box(&mut out)));
@@ -124,6 +126,14 @@ fn products() {
 }
 
 fn main() {
+    let path = SimdPath::init().unwrap_or_else(|e| {
+        eprintln!("rmrl-gts-bench: {e}");
+        std::process::exit(2);
+    });
+    println!("numerics path: {} ({}); {}=baseline|avx2|avx512 forces one", path.name(), cpu_model(), rmrl_gts_trainer::simd::ENV_VAR);
+    if let Some(note) = SimdPath::bits_warning() {
+        println!("{note}");
+    }
     if std::env::args().nth(1).as_deref() == Some("products") {
         return products();
     }
@@ -175,9 +185,5 @@ fn main() {
     if kind.is_mujoco() {
         let physics = part(|r| r.physics_s);
         println!("  total / physics      {:>8.2}x (target <= 1.5)", total / physics);
-    } else {
-        // Not measured here: the figure ../shared/NOTES.md records for the peer on this machine kind.
-        println!("  pytorch-maml-rl, same config: 8.1 s per meta-iteration as recorded in ../shared/NOTES.md (not measured by this bench)");
-        println!("  ratio to that recorded figure: {:.1}x", 8.1 / total);
     }
 }

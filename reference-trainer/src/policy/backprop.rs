@@ -94,14 +94,14 @@ impl Policy {
     ) {
         for l in (0..self.layers()).rev() {
             let (w_at, b_at) = self.offsets(l);
-            gemm(F::ONE, at.input(l, rows.clone()).t(), s.current.view(), F::ONE, &mut grad[w_at..b_at]);
+            gemm(at.input(l, rows.clone()).t(), s.current.view(), F::ONE, &mut grad[w_at..b_at]);
             s.current.add_column_sums(&mut grad[b_at..b_at + s.current.cols]);
             if l == 0 {
                 break;
             }
             let (w, _) = self.weights(at.theta, l);
             s.next.reshape(s.current.rows, self.sizes[l]);
-            gemm(F::ONE, s.current.view(), w.t(), F::ZERO, &mut s.next.data);
+            gemm(s.current.view(), w.t(), F::ZERO, &mut s.next.data);
             let h = at.fwd.hidden[l - 1].rows_data(rows.clone());
             match &mut sweep {
                 Sweep::Gradient { keep } => {
@@ -115,8 +115,8 @@ impl Policy {
                     if l != 1 || !*cached {
                         let delta = bwd.delta[l].rows_view(rows.clone());
                         let (vw, _) = self.weights(v, l);
-                        gemm(F::ONE, s.r_hidden[l - 1].view().t(), delta, F::ONE, &mut grad[w_at..b_at]);
-                        gemm(F::ONE, delta, vw.t(), F::ONE, &mut s.next.data);
+                        gemm(s.r_hidden[l - 1].view().t(), delta, F::ONE, &mut grad[w_at..b_at]);
+                        gemm(delta, vw.t(), F::ONE, &mut s.next.data);
                     }
                     r_delta_of_tanh(&mut s.next.data, h, &s.r_hidden[l - 1].data, bwd.e[l].rows_data(rows.clone()));
                 }

@@ -57,10 +57,10 @@ impl Policy {
             let (done, rest) = s.r_hidden.split_at_mut(l.min(layers - 1));
             let rz = if l + 1 == layers { &mut s.r_mean } else { &mut rest[0] };
             rz.reshape(rows.len(), vb.len());
-            gemm(F::ONE, at.input(l, rows.clone()), vw, F::ZERO, &mut rz.data);
+            gemm(at.input(l, rows.clone()), vw, F::ZERO, &mut rz.data);
             if l > 0 {
                 let (w, _) = self.weights(at.theta, l);
-                gemm(F::ONE, done[l - 1].view(), w, F::ONE, &mut rz.data);
+                gemm(done[l - 1].view(), w, F::ONE, &mut rz.data);
             }
             if l + 1 == layers {
                 rz.add_to_rows(vb);
@@ -88,7 +88,7 @@ impl Policy {
                     *o = x * (F::ONE - hj * hj);
                 }
             }
-            gemm(F::ONE, scaled.view().t(), delta.view(), F::ZERO, &mut k[m * h1 * h2..(m + 1) * h1 * h2]);
+            gemm(scaled.view().t(), delta.view(), F::ZERO, &mut k[m * h1 * h2..(m + 1) * h1 * h2]);
         }
         FirstLayerCache { k }
     }

@@ -127,7 +127,7 @@ impl Policy {
             let (w, b) = self.weights(theta, l);
             let input = if l == 0 { obs.view() } else { hidden[l - 1].view() };
             let mut z = Mat::zeros(n, b.len());
-            gemm(F::ONE, input, w, F::ZERO, &mut z.data);
+            gemm(input, w, F::ZERO, &mut z.data);
             if l + 1 == self.layers() {
                 z.add_to_rows(b);
                 return Forward { hidden, mean: z };
