@@ -21,7 +21,7 @@ use crate::plots;
 use crate::progress::EpochBar;
 use crate::report::{self, named_metrics};
 use crate::run_config::RunConfig;
-use crate::trainer::EpochRecord;
+use crate::trainer::EpochTiming;
 use clap::Args;
 use rmrl_gts_core::Space;
 use serde::{Deserialize, Serialize};
@@ -406,14 +406,14 @@ fn train_and_evaluate(plan: &Plan, runs: &[&PlannedRun], found: &[Progress]) -> 
 fn status(plan: &Plan, runs: &[PlannedRun], found: &[Progress]) -> CliResult<String> {
     let mut out =
         format!("{}\n\n| arm | runs | trained | evaluated | epochs done | measured s/epoch |\n|---|---|---|---|---|---|\n", plan.title);
-    // Per arm: the measured epoch wall times (the epochs.csv phases).
+    // Per arm: the measured epoch wall times (timings.csv).
     let mut seconds = vec![(0.0, 0u64); plan.arms.len()];
     for run in runs {
-        let path = RunFiles::new(&run.dir).epochs;
+        let path = RunFiles::new(&run.dir).timings;
         if path.exists() {
-            for e in read_csv::<EpochRecord>(&path)? {
+            for e in read_csv::<EpochTiming>(&path)? {
                 let s = &mut seconds[run.arm];
-                *s = (s.0 + e.sampling_s + e.inner_s + e.meta_gradient_s + e.cg_s + e.line_search_s, s.1 + 1);
+                *s = (s.0 + e.total_s(), s.1 + 1);
             }
         }
     }

@@ -5,6 +5,7 @@ use crate::env::EnvKind;
 use crate::eval::{EvalRecord, SeedBand, average_over_seeds, evaluate, navigation_summary, velocity_summary};
 use crate::plots;
 use crate::progress::EpochBar;
+use crate::provenance::{Provenance, Stretch};
 use crate::report;
 use crate::run_config::{RunConfig, StrategyName, WeightName};
 use crate::trainer::{Checkpoint, CsvLengths, EpochRecord, State, TaskRecord, run_epoch};
@@ -241,14 +242,21 @@ fn sync_csvs(files: &RunFiles) -> CliResult<CsvLengths> {
         file.sync_all().map_err(io(path))?;
         Ok(file.metadata().map_err(io(path))?.len())
     };
-    Ok(CsvLengths { training: length(&files.training)?, epochs: length(&files.epochs)? })
+    Ok(CsvLengths { training: length(&files.training)?, epochs: length(&files.epochs)?, timings: Some(length(&files.timings)?) })
 }
 
 /// Cuts each CSV back to the length its checkpoint records: rows of epochs
 /// after the checkpoint, and a row torn by a kill, go; the checkpointed
 /// history stays as it was written.
 fn truncate_csvs(files: &RunFiles, lengths: CsvLengths) -> CliResult<()> {
-    for (path, recorded) in [(&files.training, lengths.training), (&files.epochs, lengths.epochs)] {
+    let timings = lengths.timings.ok_or_else(|| {
+        format!(
+            "{}: written before timings left epochs.csv: run `python3 scripts/migrate-run.py {}` once, then resume",
+            files.checkpoint.display(),
+            files.checkpoint.parent().map_or(Path::new("."), |p| p).display()
+        )
+    })?;
+    for (path, recorded) in [(&files.training, lengths.training), (&files.epochs, lengths.epochs), (&files.timings, timings)] {
         let file = fs::OpenOptions::new().write(true).open(path).map_err(io(path))?;
         let found = file.metadata().map_err(io(path))?.len();
         if found < recorded {
@@ -269,6 +277,8 @@ pub struct RunFiles {
     pub checkpoint: PathBuf,
     pub training: PathBuf,
     pub epochs: PathBuf,
+    pub timings: PathBuf,
+    pub provenance: PathBuf,
     pub curve: PathBuf,
     pub eval: PathBuf,
     pub summary: PathBuf,
@@ -284,6 +294,8 @@ impl RunFiles {
             checkpoint: dir.join("checkpoint.json"),
             training: dir.join("training.csv"),
             epochs: dir.join("epochs.csv"),
+            timings: dir.join("timings.csv"),
+            provenance: dir.join("provenance.json"),
             curve: dir.join("learning_curve"),
             eval: dir.join("eval.csv"),
             summary: dir.join("summary.json"),
@@ -380,7 +392,7 @@ pub(crate) fn new_run(out: &Path, config: RunConfig) -> CliResult<(RunLock, Stat
         return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
     }
     write_atomic(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?.as_bytes())?;
-    for f in [&files.training, &files.epochs] {
+    for f in [&files.training, &files.epochs, &files.timings, &files.provenance] {
         let _ = fs::remove_file(f);
     }
     Ok((lock, State::new(config)?))
@@ -392,13 +404,21 @@ pub(crate) fn train_from(_held: &RunLock, args: &TrainArgs, mut state: State, ba
     let files = RunFiles::new(&args.out);
     let total = state.config.epochs;
     let stop = args.stop_after.map_or(total, |n| (state.epoch + n).min(total));
+    let earlier = read_provenance(&files)?.up_to(state.epoch);
+    let mut stretch = Stretch::this_process(state.epoch);
     while state.epoch < stop {
-        let (tasks, summary) = run_epoch(&mut state)?;
-        append_csv(&files.training, &tasks)?;
+        let out = run_epoch(&mut state)?;
+        let summary = out.summary;
+        append_csv(&files.training, &out.tasks)?;
         append_csv(&files.epochs, std::slice::from_ref(&summary))?;
+        append_csv(&files.timings, std::slice::from_ref(&out.timing))?;
         bar.set_message(format!("return before {:8.2}  after {:8.2}", summary.mean_pre, summary.mean_post));
         bar.inc();
         if state.epoch.is_multiple_of(state.config.checkpoint_every.max(1)) || state.epoch == stop {
+            // Provenance first: a kill between the two leaves it ahead of the
+            // checkpoint, and the resume cuts it back (`Provenance::up_to`).
+            stretch.to_epoch = state.epoch;
+            write_json(&files.provenance, &earlier.with(&stretch))?;
             let checkpoint = Checkpoint { csv_lengths: Some(sync_csvs(&files)?), ..state.checkpoint()? };
             write_json(&files.checkpoint, &checkpoint)?;
             bar.log(&format!(
@@ -409,6 +429,17 @@ pub(crate) fn train_from(_held: &RunLock, args: &TrainArgs, mut state: State, ba
     }
     training_figures(&files, &state.config)?;
     Ok(state)
+}
+
+/// A run's provenance.json (none yet: no stretches).
+pub(crate) fn read_provenance(files: &RunFiles) -> CliResult<Provenance> {
+    if !files.provenance.exists() {
+        return Ok(Provenance::default());
+    }
+    let text = fs::read_to_string(&files.provenance).map_err(io(&files.provenance))?;
+    let p: Provenance = serde_json::from_str(&text).map_err(io(&files.provenance))?;
+    p.validate().map_err(io(&files.provenance))?;
+    Ok(p)
 }
 
 /// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.

@@ -32,6 +32,7 @@ pub mod maml;
 pub mod plots;
 pub mod policy;
 mod progress;
+pub mod provenance;
 pub mod report;
 pub mod rollout;
 pub mod run_config;

@@ -25,8 +25,8 @@ pub struct TaskRecord {
     pub post: f64,
 }
 
-/// One epoch's summary, with where its time went.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// One epoch's summary (`epochs.csv`): deterministic, so a replay compares it whole.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct EpochRecord {
     pub epoch: u32,
     pub mean_pre: f64,
@@ -34,6 +34,13 @@ pub struct EpochRecord {
     pub accepted: bool,
     pub step_fraction: f64,
     pub kl: f64,
+}
+
+/// Where one epoch's wall time went (`timings.csv`): apart from the results,
+/// since it changes from one run of the same seed to the next.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct EpochTiming {
+    pub epoch: u32,
     /// Sampling wall time, and its physics (environment steps) part.
     pub sampling_s: f64,
     pub physics_s: f64,
@@ -41,6 +48,21 @@ pub struct EpochRecord {
     pub meta_gradient_s: f64,
     pub cg_s: f64,
     pub line_search_s: f64,
+}
+
+impl EpochTiming {
+    /// The meta-iteration's wall time: the sum of its parts.
+    pub fn total_s(&self) -> f64 {
+        self.sampling_s + self.inner_s + self.meta_gradient_s + self.cg_s + self.line_search_s
+    }
+}
+
+/// What one epoch produced: its training tasks' rows, its summary and its timing.
+#[derive(Clone, Debug)]
+pub struct EpochOutput {
+    pub tasks: Vec<TaskRecord>,
+    pub summary: EpochRecord,
+    pub timing: EpochTiming,
 }
 
 /// `checkpoint.json`: a run between two epochs, on disk; enough to continue
@@ -58,14 +80,18 @@ pub struct Checkpoint {
     pub csv_lengths: Option<CsvLengths>,
 }
 
-/// Byte lengths of `training.csv` and `epochs.csv` when a checkpoint was
-/// written: rows are only appended, so the files up to these lengths are the
-/// history of the checkpointed epochs, and anything after them (rows of later
-/// epochs, a row torn by a kill) is cut on resume.
+/// Byte lengths of `training.csv`, `epochs.csv` and `timings.csv` when a
+/// checkpoint was written: rows are only appended, so the files up to these
+/// lengths are the history of the checkpointed epochs, and anything after them
+/// (rows of later epochs, a row torn by a kill) is cut on resume.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct CsvLengths {
     pub training: u64,
     pub epochs: u64,
+    /// Absent in runs written before timings left epochs.csv
+    /// (`scripts/migrate-run.py` splits them).
+    #[serde(default)]
+    pub timings: Option<u64>,
 }
 
 /// A run's live state: what a checkpoint holds, with the engine itself.
@@ -183,7 +209,7 @@ fn task_step(
 }
 
 /// Runs one epoch: engine tasks → adaptation → engine record → TRPO step.
-pub fn run_epoch(state: &mut State) -> Result<(Vec<TaskRecord>, EpochRecord), String> {
+pub fn run_epoch(state: &mut State) -> Result<EpochOutput, String> {
     let config = state.config.clone();
     let policy = policy_for(&config);
     let epoch = state.epoch;
@@ -215,6 +241,9 @@ pub fn run_epoch(state: &mut State) -> Result<(Vec<TaskRecord>, EpochRecord), St
         accepted: report.accepted,
         step_fraction: report.step_fraction,
         kl: report.kl,
+    };
+    let timing = EpochTiming {
+        epoch,
         sampling_s: parallel_wall * sampling_share,
         physics_s: parallel_wall * sampling_share * physics.as_secs_f64() / sampling.as_secs_f64().max(1e-12),
         inner_s: parallel_wall * (1.0 - sampling_share),
@@ -222,5 +251,5 @@ pub fn run_epoch(state: &mut State) -> Result<(Vec<TaskRecord>, EpochRecord), St
         cg_s: report.cg_time.as_secs_f64(),
         line_search_s: report.line_search_time.as_secs_f64(),
     };
-    Ok((records, summary))
+    Ok(EpochOutput { tasks: records, summary, timing })
 }

@@ -44,18 +44,16 @@ seed = 1
 arms = ["uniform", "rmrl_gts"]
 "#;
 
-/// The epochs.csv columns that are wall times: they differ between any two runs.
-const TIMING_COLUMNS: [&str; 6] = ["sampling_s", "physics_s", "inner_s", "meta_gradient_s", "cg_s", "line_search_s"];
-
 fn campaign(plan: &Path, out: &Path, extra: &[&str]) -> Command {
     let mut command = Command::new(BIN);
     command.arg("campaign").arg(plan).arg("--out").arg(out).args(extra).stdout(Stdio::piped()).stderr(Stdio::null());
     command
 }
 
-/// Every file under `dir` (write_atomic's leftover temporaries aside), with
-/// its content; epochs.csv without its timing columns, and checkpoint.json
-/// without the byte length of epochs.csv (which the timings' digits change).
+/// Every file under `dir` (write_atomic's leftover temporaries aside) with
+/// its content, but those that differ between two runs of the same seed:
+/// timings.csv (wall times), provenance.json (one stretch per process) and
+/// checkpoint.json's byte length of timings.csv.
 fn contents(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut files = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -66,37 +64,21 @@ fn contents(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
                 stack.push(path);
                 continue;
             }
-            if path.extension().is_some_and(|e| e == "tmp") {
+            let name = path.file_name().unwrap();
+            if path.extension().is_some_and(|e| e == "tmp") || name == "timings.csv" || name == "provenance.json" {
                 continue;
             }
             let mut bytes = std::fs::read(&path).unwrap();
-            if path.file_name().unwrap() == "epochs.csv" {
-                bytes = without_timing(&String::from_utf8(bytes).unwrap()).into_bytes();
-            }
-            if path.file_name().unwrap() == "checkpoint.json" {
+            if name == "checkpoint.json" {
                 let mut value: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
                 let lengths = value["csv_lengths"].as_object_mut().unwrap();
-                assert!(lengths.remove("epochs").is_some() && lengths.contains_key("training"));
+                assert!(lengths.remove("timings").is_some() && lengths.contains_key("epochs"));
                 bytes = serde_json::to_vec(&value).unwrap();
             }
             files.insert(path.strip_prefix(dir).unwrap().to_path_buf(), bytes);
         }
     }
     files
-}
-
-fn without_timing(csv: &str) -> String {
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let keep: Vec<usize> = (0..header.len()).filter(|&i| !TIMING_COLUMNS.contains(&header[i])).collect();
-    assert_eq!(keep.len(), header.len() - TIMING_COLUMNS.len(), "epochs.csv has every timing column: {header:?}");
-    std::iter::once(header.join(","))
-        .chain(lines.map(|l| {
-            let fields: Vec<&str> = l.split(',').collect();
-            keep.iter().map(|&i| fields[i]).collect::<Vec<_>>().join(",")
-        }))
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// Epochs checkpointed so far over every run of the campaign in `out`.

@@ -2,8 +2,7 @@
 //! write(2) by strace's fault injection (deterministic, not a timing race),
 //! for many N: inside CSV appends, inside the checkpoint's write, inside the
 //! figures'. Each killed run is then resumed and must end bit for bit where an
-//! uninterrupted run ends: the same θ, the same training.csv, the same
-//! epochs.csv but for its timing columns.
+//! uninterrupted run ends: the same θ, the same training.csv and epochs.csv.
 
 mod common;
 
@@ -22,12 +21,13 @@ fn run(mut c: Command) -> std::process::ExitStatus {
     c.stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).status().expect("run the trainer")
 }
 
-/// θ, training.csv, and epochs.csv's columns before the timing ones.
-fn outcome(dir: &Path) -> (serde_json::Value, String, Vec<String>) {
+/// θ, training.csv and epochs.csv; and that timings.csv has one row per epoch.
+fn outcome(dir: &Path) -> (serde_json::Value, String, String) {
     let checkpoint: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap()).unwrap();
-    let epochs = std::fs::read_to_string(dir.join("epochs.csv")).unwrap();
-    let epochs = epochs.lines().map(|l| l.split(',').take(6).collect::<Vec<_>>().join(",")).collect();
-    (checkpoint["theta"].clone(), std::fs::read_to_string(dir.join("training.csv")).unwrap(), epochs)
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    let epochs = read("epochs.csv");
+    assert_eq!(read("timings.csv").lines().count(), epochs.lines().count(), "{}: a timings row per epoch", dir.display());
+    (checkpoint["theta"].clone(), read("training.csv"), epochs)
 }
 
 #[test]

@@ -12,7 +12,7 @@ use rmrl_gts_trainer::trainer::{Checkpoint, EpochRecord, State, run_epoch};
 fn run(strategy: StrategyName, seed: u64, epochs: u32) -> Vec<EpochRecord> {
     let config = RunConfig { strategy, tasks: 8, episodes: 10, epochs, seed, ..RunConfig::default() };
     let mut state = State::new(config).unwrap();
-    (0..epochs).map(|_| run_epoch(&mut state).unwrap().1).collect()
+    (0..epochs).map(|_| run_epoch(&mut state).unwrap().summary).collect()
 }
 
 fn assert_learns(strategy: StrategyName) {
@@ -51,7 +51,8 @@ fn same_seed_same_results_and_resume_continues_bit_for_bit() {
     for _ in 0..3 {
         let ra = run_epoch(&mut a).unwrap();
         let rb = run_epoch(&mut b).unwrap();
-        assert_eq!(serde_json::to_string(&ra.0).unwrap(), serde_json::to_string(&rb.0).unwrap());
+        assert_eq!(serde_json::to_string(&ra.tasks).unwrap(), serde_json::to_string(&rb.tasks).unwrap());
+        assert_eq!(ra.summary, rb.summary);
     }
     assert_eq!(a.theta, b.theta);
     assert_eq!(a.engine, b.engine);

@@ -189,7 +189,7 @@ mod learning {
         };
         let before = score(&state.theta);
         for _ in 0..config.epochs {
-            assert!(run_epoch(&mut state).unwrap().1.accepted);
+            assert!(run_epoch(&mut state).unwrap().summary.accepted);
         }
         (before, score(&state.theta))
     }

@@ -15,7 +15,7 @@ use clap::ValueEnum;
 use rmrl_gts_trainer::env::EnvKind;
 use rmrl_gts_trainer::run_config::RunConfig;
 use rmrl_gts_trainer::simd::{SimdPath, cpu_model};
-use rmrl_gts_trainer::trainer::{EpochRecord, State, run_epoch};
+use rmrl_gts_trainer::trainer::{EpochTiming, State, run_epoch};
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -153,13 +153,13 @@ fn main() {
     }
     let config = RunConfig::for_env(kind);
     let mut state = State::new(config.clone()).unwrap_or_else(|e| panic!("{e}"));
-    let mut records: Vec<EpochRecord> = Vec::new();
+    let mut records: Vec<EpochTiming> = Vec::new();
     for _ in 0..=epochs {
-        records.push(run_epoch(&mut state).expect("epoch").1);
+        records.push(run_epoch(&mut state).expect("epoch").timing);
     }
     let measured = &records[1..];
-    let part = |f: fn(&EpochRecord) -> f64| median(measured.iter().map(f).collect());
-    let total = part(|r| r.sampling_s + r.inner_s + r.meta_gradient_s + r.cg_s + r.line_search_s);
+    let part = |f: fn(&EpochTiming) -> f64| median(measured.iter().map(f).collect());
+    let total = part(EpochTiming::total_s);
     println!(
         "{}, {} tasks x {} episodes x {} steps, {} threads, median of {} epochs:",
         kind.label(),
