@@ -43,6 +43,20 @@ pub enum Command {
     /// evaluate every missing or unfinished run (resuming each from its
     /// checkpoint), then aggregate: per-arm metrics, paired statistics, table.md, figures.
     Campaign(CampaignArgs),
+    /// Re-train the first epochs of a run from its config.toml, in memory, and compare
+    /// them with its training.csv and epochs.csv byte for byte (θ and the engine too
+    /// when the whole run is replayed). Exits 1 at the first difference, naming it.
+    Verify(VerifyArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    /// The run folder written by `train` (only read).
+    #[arg(long)]
+    pub run: PathBuf,
+    /// Epochs to re-train from the start (default: every recorded epoch).
+    #[arg(long)]
+    pub epochs: Option<u32>,
 }
 
 #[derive(Args, Debug)]
@@ -159,7 +173,7 @@ pub fn resolve_config(args: &TrainArgs) -> CliResult<RunConfig> {
     Ok(config)
 }
 
-fn read_config(path: &Path) -> CliResult<RunConfig> {
+pub(crate) fn read_config(path: &Path) -> CliResult<RunConfig> {
     RunConfig::from_toml(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))
 }
 
@@ -589,6 +603,13 @@ pub fn run(cli: Cli) -> CliResult<()> {
             print!("{}", paired(&args)?.markdown());
         }
         Command::Campaign(args) => campaign::run(&args)?,
+        Command::Verify(args) => {
+            let verdict = crate::verify::verify(&args.run, args.epochs)?;
+            if verdict.difference.is_some() {
+                return Err(format!("{}: {verdict}", args.run.display()));
+            }
+            println!("{}: {verdict}", args.run.display());
+        }
         Command::Plot(args) => {
             plot(&args)?;
             println!("figures redrawn in {}", args.run.display());

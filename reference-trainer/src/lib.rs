@@ -40,3 +40,4 @@ pub mod seeds;
 pub mod simd;
 pub mod stats;
 pub mod trainer;
+pub mod verify;

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Re-trains the first EPOCHS epochs (default 1) of every committed run under
+# results/ with `rmrl-gts verify` and writes the verdicts to results/verify.md:
+# which runs this machine replays bit for bit, and where the others first differ.
+#   bash scripts/verify-results.sh [EPOCHS]
+# Needs the MuJoCo build for the velocity runs (scripts/setup-mujoco.sh).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+epochs=${1:-1}
+bin=${RMRL_GTS_BIN:-target/release/rmrl-gts}
+[ -x "$bin" ] || cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
+out=results/verify.md
+tmp=$(mktemp)
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
+path=${RMRL_GTS_SIMD:-the widest the CPU has}
+identical=0; differ=0
+{
+  echo "# Replays of the committed runs"
+  echo
+  echo "\`bash scripts/verify-results.sh $epochs\` on $(date -u +%Y-%m-%d): the first $epochs epoch(s) of every run"
+  echo "re-trained from its config.toml and compared with its CSVs byte for byte (\`rmrl-gts verify\`)."
+  echo "CPU: $cpu; numerics path: $path."
+  echo
+  echo "| run | verdict |"
+  echo "|---|---|"
+} > "$tmp"
+while IFS= read -r run; do
+  dir=$(dirname "$run")
+  if line=$(nice -n 10 "$bin" verify --run "$dir" --epochs "$epochs" 2>&1); then
+    identical=$((identical + 1))
+  else
+    differ=$((differ + 1))
+  fi
+  echo "| \`${dir#results/}\` | ${line#"$dir": } |" >> "$tmp"
+  echo "${dir#results/}: ${line#"$dir": }"
+done < <(find results -name config.toml -path '*/*' | sort)
+{
+  echo
+  echo "$identical run(s) identical, $differ differ."
+} >> "$tmp"
+mv "$tmp" "$out"
+echo "verify-results: $identical identical, $differ differ; $out"
