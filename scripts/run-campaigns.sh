@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's experiments (issue 11) in their order, each a campaign under
+# The paper's experiments in the order of issue 32, each a campaign under
 # results/campaigns/: run again to continue where it stopped (every run
 # resumes from its last checkpoint, finished runs are kept). Long: see each
 # plan's header for its compute, `rmrl-gts campaign PLAN --out DIR --status`
@@ -12,10 +12,18 @@ cd "$root"
 bash scripts/setup.sh
 bash scripts/setup-mujoco.sh
 cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
-campaign() { nice -n 19 target/release/rmrl-gts campaign "configs/paper/$1.toml" --out "results/campaigns/$1" "${@:2}"; }
-campaign navigation-strategies-L1        # run 2: the four strategies and the weight ablation, L = 1
-campaign halfcheetah-vel --last-stage 1  # run 3: MAML and RMRL-GTS, then Approaches I and II, N_epoch 200
-campaign ant-vel --last-stage 0          # run 4: MAML and RMRL-GTS, N_epoch 200 (Figs. 4, 5)
-campaign navigation-boxes                # runs 1 and 5: L = 0.5, 1, 2 at N_epoch 200 (Fig. 10) and 1000 (Table 3)
-campaign halfcheetah-vel                 # run 6, beyond this machine: N_epoch 600 and 1000
-campaign ant-vel                         # run 6: Approaches I and II, N_epoch 600 and 1000
+# A copy, so that rebuilding target/ while the campaign runs does not swap its binary.
+bin=$(mktemp -d)/rmrl-gts
+cp target/release/rmrl-gts "$bin"
+campaign() { nice -n 19 "$bin" campaign "configs/paper/$1.toml" --out "results/campaigns/$1" "${@:2}"; }
+# Done: navigation (runs 1, 2, 5), HalfCheetah-Vel and Ant-Vel at N_epoch 200 (runs 3, 4).
+campaign navigation-strategies-L1
+campaign navigation-boxes
+campaign halfcheetah-vel --last-stage 1
+campaign ant-vel --last-stage 0
+# Open (issue 32), in its order:
+campaign ant-vel --stage 1          # 1.1: Approaches I and II at N_epoch 200 (Fig. 6 on Ant), about 9 h
+campaign halfcheetah-vel --stage 3  # 1.2: MAML and RMRL-GTS at N_epoch 1000 (Table 2), about 12 h
+campaign ant-vel --stage 3          # 1.2: the same on Ant (Table 1), about 44 h
+campaign halfcheetah-vel --stage 2  # 1.3: N_epoch 600 (Figs. 7-9)
+campaign ant-vel --stage 2          # 1.3: the same on Ant

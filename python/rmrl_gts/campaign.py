@@ -98,7 +98,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--binary", help="the rmrl-gts trainer binary (default: $RMRL_GTS_BIN, else rmrl-gts on PATH)")
     parser.add_argument("--threads", type=int, default=1, help="threads per run, its Ray task's num_cpus (default 1)")
     parser.add_argument("--num-cpus", type=int, help="CPUs of the local Ray instance (default: all)")
-    parser.add_argument("--last-stage", type=int, help="run only the arms of stages 0 to this one")
+    stages = parser.add_mutually_exclusive_group()
+    stages.add_argument("--last-stage", type=int, help="run only the arms of stages 0 to this one")
+    stages.add_argument("--stage", type=int, action="append", help="run only the arms of this stage (repeatable, any order)")
     parser.add_argument("--max-retries", type=int, default=3, help="retries of a run whose worker dies (default 3)")
     args = parser.parse_args(argv)
 
@@ -108,7 +110,13 @@ def main(argv: list[str] | None = None) -> int:
     plan, out = os.path.abspath(args.plan), os.path.abspath(args.out)
     Path(out).mkdir(parents=True, exist_ok=True)
     runs = list_runs(binary, plan, out)
-    todo = [r for r in runs if r["state"] != "evaluated" and (args.last_stage is None or r["stage"] <= args.last_stage)]
+    todo = [
+        r
+        for r in runs
+        if r["state"] != "evaluated"
+        and (args.last_stage is None or r["stage"] <= args.last_stage)
+        and (not args.stage or r["stage"] in args.stage)
+    ]
     print(f"{len(runs)} runs in the plan, {len(todo)} to train or evaluate")
     if todo:
         if args.address:

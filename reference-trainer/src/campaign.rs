@@ -44,8 +44,12 @@ pub struct CampaignArgs {
     #[arg(long)]
     pub report_only: bool,
     /// Train and evaluate only the arms of stages 0 to this one (default: every stage).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "stage")]
     pub last_stage: Option<u32>,
+    /// Train and evaluate only the arms of this stage (repeat for several), in
+    /// any order of stages: `--stage 3` before stage 2 is done, say.
+    #[arg(long)]
+    pub stage: Vec<u32>,
     /// Print the plan's runs as JSON (name, stage, folder, epochs done and in all,
     /// state) for a scheduler that runs them elsewhere; train nothing.
     #[arg(long, conflicts_with_all = ["status", "report_only", "run"])]
@@ -359,7 +363,10 @@ pub fn run(args: &CampaignArgs) -> CliResult<()> {
     // The plan that made these results, beside them.
     write_atomic(&args.out.join("plan.toml"), fs::read(&args.plan).map_err(io(&args.plan))?.as_slice())?;
     if !args.report_only {
-        let chosen = |r: &&PlannedRun| args.last_stage.is_none_or(|last| plan.arms[r.arm].stage <= last);
+        let chosen = |r: &&PlannedRun| {
+            let stage = plan.arms[r.arm].stage;
+            args.last_stage.is_none_or(|last| stage <= last) && (args.stage.is_empty() || args.stage.contains(&stage))
+        };
         let (runs, found): (Vec<&PlannedRun>, Vec<Progress>) = runs.iter().zip(found).filter(|(r, _)| chosen(r)).unzip();
         train_and_evaluate(&plan, &runs, &found)?;
     }

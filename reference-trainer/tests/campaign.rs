@@ -170,6 +170,21 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
 }
 
 #[test]
+fn stage_runs_a_later_stage_before_an_earlier_one() {
+    let dir = scratch("stage-first");
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let out = dir.join("out");
+    let output = campaign(&plan, &out, &["--stage", "1"]).stderr(Stdio::piped()).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report = status(&plan, &out);
+    assert!(report.contains("| uniform | 2 | 0 | 0 | 0/16 |"), "stage 0 untouched: {report}");
+    assert!(report.contains("| rmrl_gts | 2 | 2 | 2 | 16/16 |"), "stage 1 done: {report}");
+    let both = campaign(&plan, &out, &["--stage", "1", "--last-stage", "1"]).stderr(Stdio::piped()).output().unwrap();
+    assert!(!both.status.success(), "--stage and --last-stage together are refused");
+}
+
+#[test]
 fn status_and_stages_report_and_limit_what_is_done() {
     let dir = scratch("stages");
     let plan = dir.join("plan.toml");
