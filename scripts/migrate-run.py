@@ -11,7 +11,8 @@ and epochs.csv) whose epochs.csv still holds the timing columns is rewritten:
 - timings.csv gets epoch and the six timing columns;
 - checkpoint.json's csv_lengths get the new byte lengths of the rows its
   checkpoint covers (rows after it stay in the files and are cut on resume, as
-  before), edited in place so that every other byte stays as it was;
+  before), edited in place so that every other byte stays as it was (a
+  checkpoint of a trainer from before CSV lengths keeps its text);
 - provenance.json, if absent, records epochs 0..checkpoint as one stretch whose
   build, CPU and numerics path are "unrecorded".
 
@@ -51,9 +52,14 @@ def migrate(run):
     with open(checkpoint_path, encoding="utf-8") as f:
         checkpoint_text = f.read()
     match = LENGTHS.search(checkpoint_text)
-    if not match:
-        raise SystemExit(f"{checkpoint_path}: no csv_lengths of the old layout")
-    covered = int(match.group(3))
+    if match:
+        covered = int(match.group(3))
+    elif "csv_lengths" not in json.loads(checkpoint_text):
+        # Written by a trainer before CSV lengths (such a run cannot be resumed):
+        # every row is the checkpoint's, and checkpoint.json stays as it is.
+        covered = len(old)
+    else:
+        raise SystemExit(f"{checkpoint_path}: csv_lengths of neither layout")
     # Byte ranges of the old file, line by line (the last element after the final newline is empty).
     epochs_out, timings_out = [",".join(KEPT).encode()], [",".join(["epoch"] + TIMING).encode()]
     new_epochs_len = new_timings_len = None
@@ -81,7 +87,7 @@ def migrate(run):
     epoch = json.loads(checkpoint_text)["epoch"]
     if new_epochs_len != len(b"\n".join(epochs_out[: epoch + 1])) + 1:
         raise SystemExit(f"{checkpoint_path}: its csv_lengths do not cover exactly its {epoch} epochs")
-    new_checkpoint = LENGTHS.sub(
+    new_checkpoint = checkpoint_text if not match else LENGTHS.sub(
         lambda m: f'{m.group(1)}{m.group(2)}"epochs": {new_epochs_len},{m.group(2)}"timings": {new_timings_len}{m.group(4)}}}',
         checkpoint_text,
         count=1,
