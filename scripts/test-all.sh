@@ -22,4 +22,6 @@ cargo test --locked -p rmrl-gts-ffi --test stack --profile dev
 bash scripts/check-nostd.sh
 bash tests/run-abi.sh
 bash scripts/test-python.sh
+# The trainer cross-built for aarch64 and run under qemu-user: the same bits.
+bash scripts/test-aarch64.sh
 echo "all tests passed"

@@ -32,8 +32,10 @@ while IFS= read -r run; do
   else
     differ=$((differ + 1))
   fi
-  echo "| \`${dir#results/}\` | ${line#"$dir": } |" >> "$tmp"
-  echo "${dir#results/}: ${line#"$dir": }"
+  line=${line#"rmrl-gts: "}
+  line=${line#"$dir": }
+  echo "| \`${dir#results/}\` | $line |" >> "$tmp"
+  echo "${dir#results/}: $line"
 done < <(find results -name config.toml -path '*/*' | sort)
 {
   echo
