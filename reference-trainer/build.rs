@@ -1,8 +1,8 @@
 //! With the `mujoco` feature, binaries and tests find libmujoco.so.3.17.0 through
 //! an rpath to MUJOCO_DYNAMIC_LINK_DIR (set by .cargo/config.toml): no LD_LIBRARY_PATH.
 //! Every build also records the commit it was built from (`RMRL_GTS_COMMIT`,
-//! for provenance.json): `git rev-parse HEAD`, `+dirty` when tracked files of
-//! the workspace differ from it, `unknown` outside a git checkout.
+//! for provenance.json): `git rev-parse HEAD`, `+dirty` when the trainer's or
+//! the engine's tracked files differ from it, `unknown` outside a git checkout.
 use std::process::Command;
 
 fn git(args: &[&str]) -> Option<String> {
@@ -19,7 +19,9 @@ fn main() {
     }
     let commit = match git(&["rev-parse", "HEAD"]) {
         Some(head) => {
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            // The code only: results/ changes under a running campaign.
+            let code = ["../Cargo.toml", "../Cargo.lock", "../core", "../reference-trainer"];
+            let dirty = git(&[&["status", "--porcelain", "--untracked-files=no", "--"][..], &code].concat()).is_some_and(|s| !s.is_empty());
             if dirty { format!("{head}+dirty") } else { head }
         }
         None => "unknown".into(),
