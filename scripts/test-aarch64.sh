@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The trainer on aarch64, under qemu-user: it cross-builds, its unit tests pass
 # (the kernels' fixed-order tests and the check of matrixmultiply's NEON kernel
-# against the blocked-FMA model among them), and a short 2D-navigation run gives
-# training.csv, epochs.csv and the checkpoint byte for byte as on this machine.
+# against the blocked-FMA model among them), and it replays the committed golden
+# run tests/golden/navigation-small bit for bit.
 # Installs what it needs: the rustup target and Debian's cross gcc and qemu-user.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -21,21 +21,7 @@ export CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu"
 cargo test --locked --release --target "$target" -p rmrl-gts-trainer --lib
 cargo build --locked --release --target "$target" -p rmrl-gts-trainer --bin rmrl-gts
-cargo build --locked --release -p rmrl-gts-trainer --bin rmrl-gts
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-# 4 tasks x 5 episodes x 100 steps: 500-row batches, inner sums over two 256-blocks.
-args=(train --env navigation --epochs 3 --tasks 4 --episodes 5)
-target/release/rmrl-gts "${args[@]}" --out "$work/native" >/dev/null 2>&1
-qemu-aarch64 -L /usr/aarch64-linux-gnu "target/$target/release/rmrl-gts" "${args[@]}" --out "$work/aarch64" >/dev/null 2>&1
-for f in training.csv epochs.csv; do
-  cmp "$work/native/$f" "$work/aarch64/$f" || { echo "test-aarch64: $f differs from this machine's" >&2; exit 1; }
-done
-python3 - "$work" <<'PY'
-import json, sys
-a, b = (json.load(open(f"{sys.argv[1]}/{d}/checkpoint.json")) for d in ("native", "aarch64"))
-for key in ("config", "epoch", "theta", "engine"):
-    if a[key] != b[key]:
-        sys.exit(f"test-aarch64: the checkpoint's {key} differs from this machine's")
-PY
-echo "test-aarch64: aarch64 (qemu) gives this machine's bits: training.csv, epochs.csv, θ and the engine"
+# The golden run (3 epochs of 2D navigation, 4 tasks x 5 episodes x 100 steps: 500-row
+# batches, inner sums over two 256-blocks), trained on an x86-64 with AVX-512, replayed
+# whole: training.csv, epochs.csv, θ and the engine, byte for byte.
+qemu-aarch64 -L /usr/aarch64-linux-gnu "target/$target/release/rmrl-gts" verify --run tests/golden/navigation-small

@@ -8,8 +8,10 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 epochs=${1:-1}
-bin=${RMRL_GTS_BIN:-target/release/rmrl-gts}
-[ -x "$bin" ] || cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
+cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
+# A copy, so that a rebuild of target/ meanwhile does not swap the binary under the loop.
+bin=$(mktemp -d)/rmrl-gts
+cp target/release/rmrl-gts "$bin"
 out=results/verify.md
 tmp=$(mktemp)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')

@@ -134,6 +134,15 @@ fn replays(run: &str, epochs: &str) {
 }
 
 #[test]
+fn the_golden_run_replays_whole_theta_and_engine_included() {
+    // tests/golden/navigation-small: 3 epochs, 4 tasks × 5 episodes × 100 steps,
+    // trained on AVX-512; scripts/test-aarch64.sh replays it under qemu too.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/golden/navigation-small");
+    let (ok, text) = rmrl_gts(&["verify", "--run", dir.to_str().unwrap()], None);
+    assert!(ok && text.contains("identical: 3 of 3 epochs") && text.contains("θ and the engine compared too"), "{text}");
+}
+
+#[test]
 fn committed_navigation_runs_replay_bit_for_bit() {
     replays("navigation-100/uniform", "2");
     replays("campaigns/navigation-boxes/runs/L0.5-rmrl_gts-200/seed0", "1");
