@@ -535,6 +535,32 @@ mod tests {
     }
 
     #[test]
+    fn the_baselines_f64_gram_products_follow_the_blocked_fma_order_bit_for_bit() {
+        // advantage::baseline_values forms XᵀX with nalgebra, which hands it to
+        // matrixmultiply's dgemm (α = 1, β = 0): 2D navigation's 8 features,
+        // HalfCheetah's 44 and Ant's 226, over episodes × horizon rows.
+        let mut seed = 13u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for (rows, features) in [(2000, 8), (4000, 44), (600, 226)] {
+            let x = nalgebra::DMatrix::from_fn(rows, features, |_, _| next());
+            let gram = x.transpose() * &x;
+            for i in 0..features {
+                for j in 0..features {
+                    let mut value: Option<f64> = None;
+                    for start in (0..rows).step_by(256) {
+                        let s = (start..(start + 256).min(rows)).fold(0.0f64, |s, p| x[(p, i)].mul_add(x[(p, j)], s));
+                        value = Some(value.map_or(s, |c| c + s));
+                    }
+                    assert_eq!(gram[(i, j)].to_bits(), value.unwrap().to_bits(), "{rows}x{features} at ({i}, {j})");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn gemm_with_zero_beta_ignores_the_old_output() {
         let a = Mat::from_vec(1, 2, vec![1.0f32, 2.0]);
         let b = Mat::from_vec(2, 1, vec![3.0f32, 4.0]);
