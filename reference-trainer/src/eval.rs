@@ -85,8 +85,13 @@ pub struct VelocityMetrics {
     pub bias_at_1: f64,
     pub bias_at_2: f64,
     pub bias_at_3: f64,
-    /// The smallest v whose score is negative, if any.
+    /// The smallest v whose score is negative, if any (SPEC §8's literal reading).
     pub min_v_negative: Option<f64>,
+    /// The smallest v above the peak's whose score is negative, if any: how far good
+    /// scores reach into hard tasks, which the paper's prose asks. It differs from
+    /// `min_v_negative` only for a curve already below 0 before its peak (at v = 0, say).
+    #[serde(default)]
+    pub first_v_negative_past_peak: Option<f64>,
 }
 
 /// The scores of (v, score) pairs with lo ≤ v ≤ hi (ends included, on the 0.05 grid).
@@ -121,6 +126,7 @@ pub fn velocity_metrics(curve: &[(f64, f64)]) -> VelocityMetrics {
         bias_at_2: at(2.0),
         bias_at_3: at(3.0),
         min_v_negative: curve.iter().filter(|(_, s)| *s < 0.0).map(|&(v, _)| v).reduce(f64::min),
+        first_v_negative_past_peak: curve.iter().filter(|&&(v, s)| v > v_at_highest && s < 0.0).map(|&(v, _)| v).reduce(f64::min),
     }
 }
 
@@ -260,8 +266,20 @@ mod tests {
         assert!((m.variance_0_3 - var).abs() < 1e-12);
         assert_eq!((m.bias_at_0, m.bias_at_1, m.bias_at_2, m.bias_at_3), (-4.0, 0.0, -4.0, -8.0));
         assert_eq!(m.min_v_negative, Some(4.0));
+        assert_eq!(m.first_v_negative_past_peak, Some(4.0), "no negative score before the peak: the readings agree");
         // v ∈ [1.5, 5]: 8, 6, 4, 2, 0, −2, −4, −6 → mean 1.
         assert_eq!(mean_score_over(&curve, 1.5, 5.0), 1.0);
+    }
+
+    #[test]
+    fn the_two_readings_of_the_first_negative_score_part_where_v_0_is_below_0() {
+        // Scores −1, 5, 9, 4, −3, −6 at v = 0, 1, …, 5: the peak 9 is at v = 2.
+        let curve: Vec<(f64, f64)> = [-1.0, 5.0, 9.0, 4.0, -3.0, -6.0].iter().enumerate().map(|(i, &s)| (i as f64, s)).collect();
+        let m = velocity_metrics(&curve);
+        assert_eq!(m.min_v_negative, Some(0.0), "SPEC §8's literal reading: v = 0 already scores below 0");
+        assert_eq!(m.first_v_negative_past_peak, Some(4.0), "past the peak (v = 2), v = 4 is the first below 0");
+        let never: Vec<(f64, f64)> = [(0.0, 1.0), (1.0, 2.0)].to_vec();
+        assert_eq!(velocity_metrics(&never).first_v_negative_past_peak, None);
     }
 
     #[test]

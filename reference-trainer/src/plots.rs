@@ -337,11 +337,51 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
 
+/// One arm's training curve: its label and (epoch, seed mean, seed min, seed max) points.
+pub type TrainingCurve = (String, Vec<(f64, f64, f64, f64)>);
+
+/// Arms' training curves, each a line with its band of seeds.
+pub fn training_curves(series: &[TrainingCurve], title: &str, stem: &Path) -> PlotResult {
+    let mut lines = Vec::new();
+    let mut bands = Vec::new();
+    for (i, (label, points)) in series.iter().enumerate() {
+        let color = series_color(i);
+        lines.push(Line::solid(label.clone(), color, points.iter().map(|p| (p.0, p.1)).collect()));
+        bands.push(Band { color, points: points.iter().map(|p| (p.0, p.2, p.3)).collect() });
+    }
+    let chart = LineChart {
+        title,
+        x_desc: "epoch",
+        y_desc: "training return after adaptation",
+        lines,
+        shade_x: None,
+        bands,
+        legend: SeriesLabelPosition::LowerRight,
+        markers: false,
+    };
+    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+}
+
 /// One strategy's seed-mean score at one task against N_epoch: (N_epoch, score) points.
 pub struct EpochSeries {
     pub strategy: String,
     pub task: f64,
     pub points: Vec<(f64, f64)>,
+    /// The seeds behind each point, in `points` order.
+    pub seeds: Vec<usize>,
+}
+
+/// "5 seeds" when every point has as many, else "seeds 5/1 at N_epoch 200/600".
+fn seeds_at(s: &EpochSeries) -> String {
+    if s.seeds.windows(2).all(|w| w[0] == w[1]) {
+        return seeds(s.seeds.first().copied().unwrap_or(0));
+    }
+    let join = |v: Vec<String>| v.join("/");
+    format!(
+        "seeds {} at N_epoch {}",
+        join(s.seeds.iter().map(usize::to_string).collect()),
+        join(s.points.iter().map(|p| p.0.to_string()).collect())
+    )
 }
 
 /// Seed-mean scores at fixed tasks against N_epoch, one line per strategy and
@@ -360,7 +400,7 @@ pub fn scores_against_epochs(series: &[EpochSeries], title: &str, stem: &Path) -
     let lines = series
         .iter()
         .map(|s| Line {
-            label: format!("{}, at {}", s.strategy, s.task),
+            label: format!("{}, at {} ({})", s.strategy, s.task, seeds_at(s)),
             color: series_color(tasks.iter().position(|&t| t == s.task).expect("listed above")),
             points: s.points.clone(),
             dashed: strategies[0] != s.strategy,

@@ -11,7 +11,7 @@ use crate::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
 use serde::Serialize;
 
 /// Where no test velocity up to 5.0 scores below 0, "the smallest v with a
-/// negative score" is taken as one grid step past the test range.
+/// negative score" (either reading) is taken as one grid step past the test range.
 const NO_NEGATIVE_V: f64 = 5.05;
 
 /// The paper's numbers for one metric (SPEC §8, N_epoch = 1000; the biases from
@@ -85,6 +85,8 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Clai
             ("bias_at_2", r(-47.53, -20.57)),
             ("bias_at_3", r(-115.62, -69.13)),
             ("min_v_negative", r(2.50, 3.05)),
+            // The same numbers of the paper's, read as its prose asks (issue 32).
+            ("first_v_negative_past_peak", r(2.50, 3.05)),
         ],
         EnvKind::HalfcheetahVel => vec![
             ("highest_score", r(85.16, 73.46)),
@@ -98,6 +100,7 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Clai
             ("bias_at_2", r(-25.92, -31.31)),
             ("bias_at_3", r(-113.05, -45.61)),
             ("min_v_negative", r(2.75, 3.30)),
+            ("first_v_negative_past_peak", r(2.75, 3.30)),
         ],
     }
 }
@@ -122,6 +125,7 @@ fn metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<f64> {
                 m.bias_at_2,
                 m.bias_at_3,
                 min_v_negative,
+                m.first_v_negative_past_peak.unwrap_or(NO_NEGATIVE_V),
             ]
         }
     }
@@ -132,8 +136,10 @@ pub fn named_metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<(&'stati
     metric_names(config.env, config.half_width).into_iter().map(|(name, _)| name).zip(metrics(config, records)).collect()
 }
 
-/// One metric's row of the report.
-#[derive(Clone, Debug, Serialize)]
+/// One metric's row of the report. In JSON, a row where the paper makes no
+/// claim carries no direction, agreement, p or verdict: only the differences
+/// and their interval, which need no direction.
+#[derive(Clone, Debug)]
 pub struct Row {
     pub metric: &'static str,
     /// The paper's numbers, where it gives them.
@@ -147,6 +153,41 @@ pub struct Row {
     pub candidate_per_seed: Vec<f64>,
     /// The paired statistics; their verdict stands only where the paper makes a claim.
     pub stats: Paired,
+}
+
+impl Serialize for Row {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        /// `Paired` as a row gives it: the direction-bound fields only where claimed.
+        struct Stats<'a>(&'a Paired, bool);
+        impl Serialize for Stats<'_> {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                let Stats(p, claimed) = *self;
+                let mut out = serializer.serialize_struct("Paired", if claimed { 8 } else { 4 })?;
+                out.serialize_field("differences", &p.differences)?;
+                out.serialize_field("mean_difference", &p.mean_difference)?;
+                out.serialize_field("interval_low", &p.interval_low)?;
+                out.serialize_field("interval_high", &p.interval_high)?;
+                if claimed {
+                    out.serialize_field("agreeing_seeds", &p.agreeing_seeds)?;
+                    out.serialize_field("sign_flip_p", &p.sign_flip_p)?;
+                    out.serialize_field("claim", &p.claim)?;
+                    out.serialize_field("verdict", &p.verdict)?;
+                }
+                out.end()
+            }
+        }
+        let mut out = serializer.serialize_struct("Row", 8)?;
+        out.serialize_field("metric", self.metric)?;
+        out.serialize_field("paper", &self.paper)?;
+        out.serialize_field("claim", &self.claim)?;
+        out.serialize_field("baseline", &self.baseline)?;
+        out.serialize_field("candidate", &self.candidate)?;
+        out.serialize_field("baseline_per_seed", &self.baseline_per_seed)?;
+        out.serialize_field("candidate_per_seed", &self.candidate_per_seed)?;
+        out.serialize_field("stats", &Stats(&self.stats, self.claim.is_some()))?;
+        out.end()
+    }
 }
 
 impl Row {
