@@ -407,7 +407,7 @@ fn train_and_evaluate(plan: &Plan, runs: &[&PlannedRun], found: &[Progress]) -> 
         };
         if p != Progress::Evaluated {
             bar.set_message("evaluating");
-            cli::eval_held(&lock, &EvalArgs { run: run.dir.clone(), episodes: None, seed: None, stride: 1 })?;
+            cli::eval_held(&lock, &EvalArgs { run: run.dir.clone(), episodes: None, seed: None, stride: 1, allow_unfinished: false })?;
             bar.set_message("");
             bar.log("trained and evaluated");
         }
@@ -570,7 +570,7 @@ fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> CliResult<String> {
             continue;
         }
         let label = plan.label(a);
-        aggregate_runs(&arm.dirs, &out.join("arms").join(&plan.arms[a].name), Some(&label))?;
+        aggregate_runs(&arm.dirs, &out.join("arms").join(&plan.arms[a].name), Some(&label), false)?;
         let band = crate::eval::average_over_seeds(&arm.evals)?;
         let mean: Vec<EvalRecord> = band.iter().map(crate::eval::SeedBand::mean).collect();
         let metrics = named_metrics(&arm.configs[0], &mean);

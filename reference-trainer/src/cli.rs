@@ -87,6 +87,9 @@ pub struct AggregateArgs {
     /// Output folder: aggregate.csv, summary.json and the figure.
     #[arg(long)]
     pub out: PathBuf,
+    /// Aggregate runs that have not trained all their epochs too (their current policies).
+    #[arg(long)]
+    pub allow_unfinished: bool,
 }
 
 #[derive(Args, Debug)]
@@ -136,7 +139,7 @@ pub struct TrainArgs {
     #[arg(long)]
     pub checkpoint_every: Option<u32>,
     /// Stop after this many epochs in this invocation (the schedule still spans --epochs).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub stop_after: Option<u32>,
 }
 
@@ -155,6 +158,9 @@ pub struct EvalArgs {
     /// Evaluate every k-th test task only (1: the full SPEC §8 set).
     #[arg(long, default_value_t = 1)]
     pub stride: usize,
+    /// Evaluate a run that has not trained all its epochs (its current policy).
+    #[arg(long)]
+    pub allow_unfinished: bool,
 }
 
 pub type CliResult<T> = Result<T, String>;
@@ -197,14 +203,7 @@ fn check_resume_options(args: &TrainArgs, run: &RunConfig) -> CliResult<()> {
     if &asked == run {
         return Ok(());
     }
-    let table = |c: &RunConfig| toml::Table::try_from(c).unwrap_or_default();
-    let (asked, run) = (table(&asked), table(run));
-    let differing: Vec<String> = run
-        .iter()
-        .filter(|(k, v)| asked.get(*k) != Some(v))
-        .map(|(k, v)| format!("{k} ({} against the run's {v})", asked.get(k).map_or_else(String::new, |a| a.to_string())))
-        .collect();
-    Err(format!("--resume keeps the run's configuration, and these differ from it: {}", differing.join(", ")))
+    Err(format!("--resume keeps the run's configuration, and these differ from it: {}", differing_fields(&asked, run)))
 }
 
 /// Writes a file so that a kill or a full disk at any moment leaves either
@@ -382,16 +381,28 @@ pub(crate) fn open_run(args: &TrainArgs) -> CliResult<(RunLock, State)> {
     let lock = RunLock::take(&args.out)?;
     let files = RunFiles::new(&args.out);
     let state = load_checkpoint(&files)?;
-    if read_config(&files.config)? != state.config {
-        return Err("config.toml differs from the checkpoint's config".into());
+    let on_disk = read_config(&files.config)?;
+    if on_disk != state.config {
+        return Err(format!("config.toml differs from the checkpoint's config in: {}", differing_fields(&on_disk, &state.config)));
     }
     check_resume_options(args, &state.config)?;
     // Rows written after the checkpoint go: those epochs are re-run identically.
     let lengths = state
         .csv_lengths
         .ok_or_else(|| format!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
-    let state = State::resume(state)?;
+    let (epoch, tasks) = (u64::from(state.epoch), u64::from(state.config.tasks));
+    let state = State::resume(state).map_err(|e| format!("{}: {e}", files.checkpoint.display()))?;
     truncate_csvs(&files, lengths)?;
+    // The CSVs up to the recorded lengths must hold exactly the checkpoint's epochs.
+    for (path, expected) in [(&files.epochs, epoch), (&files.timings, epoch), (&files.training, epoch * tasks)] {
+        let found = data_rows(path)?;
+        if found != expected {
+            return Err(format!(
+                "{}: {found} rows up to the length the checkpoint records, but its epoch {epoch} needs {expected}: the checkpoint does not belong to these files",
+                path.display()
+            ));
+        }
+    }
     Ok((lock, state))
 }
 
@@ -445,6 +456,36 @@ pub(crate) fn train_from(_held: &RunLock, args: &TrainArgs, mut state: State, ba
     Ok(state)
 }
 
+/// A run that has trained every epoch of its schedule, or why not.
+fn finished(files: &RunFiles, checkpoint: &Checkpoint) -> CliResult<()> {
+    if checkpoint.epoch < checkpoint.config.epochs {
+        return Err(format!(
+            "{}: trained {} of {} epochs: finish it (train --resume) or pass --allow-unfinished to use its current policy",
+            files.checkpoint.parent().unwrap_or(Path::new(".")).display(),
+            checkpoint.epoch,
+            checkpoint.config.epochs
+        ));
+    }
+    Ok(())
+}
+
+/// The fields where two configurations differ, as "field (a against b)".
+fn differing_fields(asked: &RunConfig, run: &RunConfig) -> String {
+    let table = |c: &RunConfig| toml::Table::try_from(c).unwrap_or_default();
+    let (asked, run) = (table(asked), table(run));
+    run.iter()
+        .filter(|(k, v)| asked.get(*k) != Some(v))
+        .map(|(k, v)| format!("{k} ({} against the run's {v})", asked.get(k).map_or_else(String::new, |a| a.to_string())))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The lines of a CSV file after its header (a file torn mid-row counts its torn row).
+fn data_rows(path: &Path) -> CliResult<u64> {
+    let text = fs::read(path).map_err(io(path))?;
+    Ok(text.split(|&b| b == b'\n').filter(|l| !l.is_empty()).count().saturating_sub(1) as u64)
+}
+
 /// A run's provenance.json (none yet: no stretches).
 pub(crate) fn read_provenance(files: &RunFiles) -> CliResult<Provenance> {
     if !files.provenance.exists() {
@@ -483,6 +524,9 @@ pub(crate) fn eval_held(_held: &RunLock, args: &EvalArgs) -> CliResult<Vec<EvalR
     let files = RunFiles::new(&args.run);
     let state = load_checkpoint(&files)?;
     let config = &state.config;
+    if !args.allow_unfinished {
+        finished(&files, &state)?;
+    }
     let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(args.stride.max(1)).collect();
     let seed = args.seed.unwrap_or(config.seed);
     if args.episodes == Some(0) {
@@ -521,16 +565,20 @@ pub fn compare(args: &CompareArgs) -> CliResult<()> {
 
 /// Averages evaluated runs per task and computes the paper's metrics on the mean.
 pub fn aggregate(args: &AggregateArgs) -> CliResult<()> {
-    aggregate_runs(&args.runs, &args.out, None)
+    aggregate_runs(&args.runs, &args.out, None, args.allow_unfinished)
 }
 
 /// `aggregate` of `runs` into `out`; `label` names them in the figure (default: their strategy).
-pub(crate) fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>) -> CliResult<()> {
+pub(crate) fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>, allow_unfinished: bool) -> CliResult<()> {
     let mut evals = Vec::new();
     let mut configs = Vec::new();
     for dir in runs {
         let files = RunFiles::new(dir);
-        configs.push(load_checkpoint(&files)?.config);
+        let checkpoint = load_checkpoint(&files)?;
+        if !allow_unfinished {
+            finished(&files, &checkpoint)?;
+        }
+        configs.push(checkpoint.config);
         evals.push(read_csv::<EvalRecord>(&files.eval)?);
     }
     let config = &configs[0];

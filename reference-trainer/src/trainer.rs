@@ -68,6 +68,7 @@ pub struct EpochOutput {
 /// `checkpoint.json`: a run between two epochs, on disk; enough to continue
 /// bit for bit. The engine is its own snapshot (`Engine::save`), hex-encoded.
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Checkpoint {
     pub config: RunConfig,
     /// The next epoch to run.
@@ -85,6 +86,7 @@ pub struct Checkpoint {
 /// lengths are the history of the checkpointed epochs, and anything after them
 /// (rows of later epochs, a row torn by a kill) is cut on resume.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CsvLengths {
     pub training: u64,
     pub epochs: u64,
@@ -110,9 +112,13 @@ pub fn policy_for(config: &RunConfig) -> Policy {
 }
 
 impl Checkpoint {
-    /// The config is valid and θ has exactly the policy's parameter count.
+    /// The config is valid, the epoch within its schedule, and θ has exactly the
+    /// policy's parameter count.
     pub fn validate(&self) -> Result<(), String> {
         self.config.validate()?;
+        if self.epoch > self.config.epochs {
+            return Err(format!("epoch {} is past the run's {} epochs", self.epoch, self.config.epochs));
+        }
         let expected = policy_for(&self.config).param_count();
         if self.theta.len() != expected {
             return Err(format!("theta has {} values, the config's policy {expected}", self.theta.len()));
@@ -151,6 +157,14 @@ impl State {
         })?);
         if *engine.config() != checkpoint.config.engine_config() {
             return Err("checkpoint engine: its configuration is not the run's (config.toml)".into());
+        }
+        if engine.epoch() != checkpoint.epoch || engine.awaiting_record() {
+            return Err(format!(
+                "epoch {}, but its engine snapshot is at epoch {}{}: the two do not belong together",
+                checkpoint.epoch,
+                engine.epoch(),
+                if engine.awaiting_record() { ", between drawing tasks and recording them" } else { "" }
+            ));
         }
         let Checkpoint { config, epoch, theta, .. } = checkpoint;
         Ok(State { config, epoch, theta, engine })

@@ -51,7 +51,7 @@ fn train_resume_and_eval_write_their_results() {
         assert!(files.samples.with_extension(ext).metadata().unwrap().len() > 1000);
     }
 
-    let records = eval(&EvalArgs { run: dir.clone(), episodes: Some(2), seed: None, stride: 25 }).unwrap();
+    let records = eval(&EvalArgs { run: dir.clone(), episodes: Some(2), seed: None, stride: 25, allow_unfinished: false }).unwrap();
     assert_eq!(records.len(), 25, "every 25th of the 625 grid tasks");
     assert!(records.iter().all(|r| r.pre.is_finite() && r.post.is_finite()));
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&files.summary).unwrap()).unwrap();
@@ -63,17 +63,17 @@ fn train_resume_and_eval_write_their_results() {
     // A second seed, then SPEC §8's aggregate: mean per task over seeds, then the metric.
     let other = dir.join("seed1");
     train(&TrainArgs { seed: Some(1), ..tiny(other.clone()) }).unwrap();
-    let other_records = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: None, stride: 25 }).unwrap();
+    let other_records = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: None, stride: 25, allow_unfinished: false }).unwrap();
     // The evaluation's streams default to the training seed (SPEC §8): seed 1's run
     // evaluated with --seed 1 gives the same records bit for bit, and with another seed not.
-    let explicit = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: Some(1), stride: 25 }).unwrap();
+    let explicit = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: Some(1), stride: 25, allow_unfinished: false }).unwrap();
     let bits = |r: &[rmrl_gts_trainer::eval::EvalRecord]| r.iter().map(|r| (r.pre.to_bits(), r.post.to_bits())).collect::<Vec<_>>();
     assert_eq!(bits(&explicit), bits(&other_records));
-    let elsewhere = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: Some(7), stride: 25 }).unwrap();
+    let elsewhere = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: Some(7), stride: 25, allow_unfinished: false }).unwrap();
     assert_ne!(bits(&elsewhere), bits(&other_records));
-    eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: None, stride: 25 }).unwrap();
+    eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: None, stride: 25, allow_unfinished: false }).unwrap();
     let out = dir.join("aggregate");
-    aggregate(&AggregateArgs { runs: vec![dir.clone(), other], out: out.clone() }).unwrap();
+    aggregate(&AggregateArgs { runs: vec![dir.clone(), other], out: out.clone(), allow_unfinished: false }).unwrap();
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let mean = |r: &[rmrl_gts_trainer::eval::EvalRecord]| r.iter().map(|r| r.post).sum::<f64>() / r.len() as f64;
     let expected = 0.5 * (mean(&records) + mean(&other_records));

@@ -164,3 +164,72 @@ fn empty_or_non_finite_files_are_refused_without_hanging() {
     let aggregate = run.parent().unwrap().join("aggregate");
     refused(&["aggregate", "--runs", out, "--out", aggregate.to_str().unwrap()], "not finite");
 }
+
+#[test]
+fn a_checkpoint_that_disagrees_with_itself_or_its_files_is_refused_by_name() {
+    let run = trained("consistency", "4", &["--stop-after", "1"]);
+    let out = run.to_str().unwrap();
+    let pristine = std::fs::read_to_string(run.join("checkpoint.json")).unwrap();
+    let restore = || std::fs::write(run.join("checkpoint.json"), &pristine).unwrap();
+    let resume = ["train", "--resume", "--out", out];
+    // Its epoch against its engine snapshot's, and against the schedule.
+    edit_checkpoint(&run, |c| c["epoch"] = 2.into());
+    refused(&resume, "epoch 2, but its engine snapshot is at epoch 1");
+    edit_checkpoint(&run, |c| c["epoch"] = 1000.into());
+    refused(&resume, "epoch 1000 is past the run's 2 epochs");
+    refused(&["eval", "--run", out], "epoch 1000 is past the run's 2 epochs");
+    restore();
+    // Fields it does not know.
+    edit_checkpoint(&run, |c| c["comment"] = "edited".into());
+    refused(&resume, "unknown field `comment`");
+    restore();
+    edit_checkpoint(&run, |c| c["csv_lengths"]["rows"] = 3.into());
+    refused(&resume, "unknown field `rows`");
+    restore();
+    // CSV lengths that cover another number of rows than its epoch has.
+    let epochs = run.join("epochs.csv");
+    let text = std::fs::read_to_string(&epochs).unwrap();
+    let doubled = format!("{text}{}\n", text.lines().last().unwrap());
+    std::fs::write(&epochs, &doubled).unwrap();
+    edit_checkpoint(&run, |c| c["csv_lengths"]["epochs"] = doubled.len().into());
+    refused(&resume, "epochs.csv: 2 rows up to the length the checkpoint records, but its epoch 1 needs 1");
+    std::fs::write(&epochs, &text).unwrap();
+    restore();
+    // An edited config.toml is named by field.
+    let config = run.join("config.toml");
+    let toml = std::fs::read_to_string(&config).unwrap();
+    std::fs::write(&config, toml.replace("seed = 0", "seed = 5")).unwrap();
+    refused(&resume, "config.toml differs from the checkpoint's config in: seed (5 against the run's 0)");
+    std::fs::write(&config, toml).unwrap();
+    let (code, stderr) = rmrl_gts(&resume);
+    assert_eq!(code, 0, "the run, put back, resumes: {stderr}");
+}
+
+#[test]
+fn unfinished_runs_are_evaluated_or_aggregated_only_when_asked() {
+    let run = trained("unfinished", "4", &["--stop-after", "1"]);
+    let out = run.to_str().unwrap();
+    let quick = ["--stride", "100", "--episodes", "1"];
+    refused(
+        &[&["eval", "--run", out][..], &quick].concat(),
+        "trained 1 of 2 epochs: finish it (train --resume) or pass --allow-unfinished",
+    );
+    assert!(!run.join("eval.csv").exists(), "a refused eval writes nothing");
+    let (code, stderr) = rmrl_gts(&[&["eval", "--run", out, "--allow-unfinished"][..], &quick].concat());
+    assert_eq!(code, 0, "{stderr}");
+    let agg = run.parent().unwrap().join("aggregate");
+    let agg = agg.to_str().unwrap();
+    refused(&["aggregate", "--runs", out, "--out", agg], "trained 1 of 2 epochs");
+    assert!(!Path::new(agg).exists(), "a refused aggregate writes nothing");
+    let (code, stderr) = rmrl_gts(&["aggregate", "--runs", out, "--out", agg, "--allow-unfinished"]);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+#[test]
+fn stop_after_zero_is_a_usage_error_that_leaves_nothing() {
+    let dir = scratch("stop-zero").join("run");
+    let (code, stderr) = rmrl_gts(&[&["train", "--out", dir.to_str().unwrap(), "--stop-after", "0"][..], &TINY].concat());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("invalid value '0' for '--stop-after <STOP_AFTER>'"), "{stderr}");
+    assert!(!dir.exists());
+}
