@@ -15,6 +15,7 @@ cp target/release/rmrl-gts "$bin"
 out=results/verify.md
 tmp=$(mktemp)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
+if grep -qw avx512f /proc/cpuinfo; then cpu="$cpu, with AVX-512"; elif grep -qw avx2 /proc/cpuinfo; then cpu="$cpu, AVX2 without AVX-512"; fi
 path=${RMRL_GTS_SIMD:-the widest the CPU has}
 identical=0; differ=0
 {
