@@ -139,6 +139,8 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_SCORE_OUT_OF_RANGE = 33,
   // a bin's record count would pass 4294967295
   RMRL_GTS_ERR_COUNT_OVERFLOW = 34,
+  // epochs run from 0 to 4294967294: the epoch counter is at its end
+  RMRL_GTS_ERR_EPOCHS_EXHAUSTED = 35,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

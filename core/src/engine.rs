@@ -139,6 +139,9 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         if epoch != self.epoch {
             return Err(Error::WrongEpoch);
         }
+        if epoch == u32::MAX {
+            return Err(Error::EpochsExhausted);
+        }
         if let Some(schedule) = self.schedule.as_mut()
             && schedule.expands_at(&self.config, epoch)
         {
@@ -176,12 +179,13 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         if !tasks.iter().all(|&t| self.space.contains(t)) {
             return Err(Error::TaskOutsideBox);
         }
-        // Checked before anything is written: each task adds one to its bin's count.
+        // Checked before anything is written: each task adds one to its bin's
+        // count, so a bin may take as many as it has room for, counted per bin.
         let mut bins = [0u16; TASKS];
-        let room = u32::MAX - tasks.len() as u32;
-        for (bin, &task) in bins.iter_mut().zip(tasks) {
-            *bin = self.space.bin_of(task) as u16;
-            if self.table.counts[*bin as usize] > room {
+        for (i, &task) in tasks.iter().enumerate() {
+            bins[i] = self.space.bin_of(task) as u16;
+            let into_this_bin = bins[..=i].iter().filter(|&&b| b == bins[i]).count() as u32;
+            if self.table.counts[bins[i] as usize] > u32::MAX - into_this_bin {
                 return Err(Error::CountOverflow);
             }
         }
@@ -193,7 +197,8 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         if epoch == 0 && self.config.strategy.restricts_regions() {
             self.schedule = Some(Schedule::from_epoch_zero(&self.space, tasks, scores));
         }
-        self.epoch = self.epoch.saturating_add(1);
+        // next_tasks refuses the last u32, so this cannot wrap.
+        self.epoch += 1;
         self.awaiting_record = false;
         Ok(())
     }

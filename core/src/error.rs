@@ -80,6 +80,9 @@ errors! {
     ScoreOutOfRange => c"a score's magnitude is above 1e100",
     /// A record would take a bin's record count past `u32::MAX`.
     CountOverflow => c"a bin's record count would pass 4294967295",
+    /// `next_tasks` for epoch `u32::MAX`: epochs run from 0 to 4294967294, so the
+    /// epoch counter never wraps.
+    EpochsExhausted => c"epochs run from 0 to 4294967294: the epoch counter is at its end",
 }
 
 impl Error {

@@ -269,8 +269,13 @@ impl<'a> Checked<'a> {
             return Err(Error::BadSnapshot);
         }
         let bins_at = r.at;
+        // Each of the `epoch` records so far added at most MAX_TASKS tasks, to any bins.
+        let most_records = u64::from(epoch) * crate::MAX_TASKS as u64;
+        let mut records = 0u64;
         for _ in 0..space.bin_count() {
-            if !bin_is_reachable(weight_mode, epoch, r.f64()?, r.f64()?, r.u32()?) {
+            let (sum, total, count) = (r.f64()?, r.f64()?, r.u32()?);
+            records += u64::from(count);
+            if !bin_is_reachable(weight_mode, epoch, sum, total, count) || records > most_records {
                 return Err(Error::BadSnapshot);
             }
         }
@@ -283,7 +288,8 @@ impl<'a> Checked<'a> {
 }
 
 /// Whether a bin's accumulators are ones that records can produce by the
-/// engine's `epoch`: no weight or sum without a record; each record's weight
+/// engine's `epoch` (with the bins' counts together at most `epoch` × MAX_TASKS,
+/// checked by the caller): no weight or sum without a record; each record's weight
 /// c_i at most `epoch` (and at least 1 in the weighted-mean mode); each score
 /// within ±`MAX_SCORE`, so |Σ c_i·R| ≤ MAX_SCORE·Σ c_i (to rounding). A crafted
 /// snapshot outside this is refused, so restored states stay inside the

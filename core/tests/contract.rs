@@ -300,17 +300,62 @@ fn crafted_snapshots_outside_reachable_states_are_refused() {
     }
 }
 
+/// The byte offset of the engine's epoch in a snapshot: magic, version, four
+/// codes, four f64 and three u32 of the config, its seed, the RNG's two words.
+const EPOCH_AT: usize = 8 + 4 + 4 + 4 * 8 + 3 * 4 + 8 + 2 * 8;
+
+/// `crafted`, with the engine's epoch set to `epoch` too.
+fn crafted_at(e: &Engine, epoch: u32, b: usize, sum: f64, total: f64, count: u32) -> Vec<u8> {
+    let mut bytes = crafted(e, b, sum, total, count);
+    assert_eq!(bytes[EPOCH_AT..EPOCH_AT + 4], e.epoch().to_le_bytes(), "the epoch field's offset");
+    bytes[EPOCH_AT..EPOCH_AT + 4].copy_from_slice(&epoch.to_le_bytes());
+    seal(&mut bytes);
+    bytes
+}
+
 #[test]
-fn a_record_that_would_wrap_a_count_is_refused_before_anything_changes() {
-    // Paper weighting: epoch-0 records weigh 0, so any count with zero sums is reachable.
+fn restore_bounds_each_count_by_what_the_epochs_so_far_could_record() {
+    // Paper weighting with zero sums: only the count itself can be unreachable.
+    let mut e = engine(Config::paper_velocity());
+    run(&mut e, 2, synthetic_score);
+    // Two epochs of at most MAX_TASKS (256) tasks each: at most 512 records in all.
+    assert_eq!(Engine::restore(&crafted(&e, 7, 0.0, 0.0, u32::MAX)).err(), Some(Error::BadSnapshot), "u32::MAX at epoch 2");
+    assert_eq!(Engine::restore(&crafted(&e, 7, 0.0, 0.0, 600)).err(), Some(Error::BadSnapshot), "600 records in two epochs");
+    assert!(Engine::restore(&crafted(&e, 7, 0.0, 0.0, 400)).is_ok(), "the 80 recorded elsewhere and these 400 fit in 512");
+}
+
+#[test]
+fn a_record_that_would_wrap_a_count_is_refused_per_bin_before_anything_changes() {
+    // Bin 7 holds 2³² − 4 records at epoch 2²⁴ + 1, which 256 tasks an epoch allow.
     let mut e = engine(Config::paper_velocity());
     run(&mut e, 1, synthetic_score);
-    let mut e = Engine::restore(&crafted(&e, 7, 0.0, 0.0, u32::MAX - 1)).unwrap();
-    let tasks = e.next_tasks(1).unwrap().to_vec();
-    let mut at_bin_7 = tasks.clone();
-    at_bin_7[0] = e.space().centre(7);
-    at_bin_7[1] = e.space().centre(7);
-    refused(&mut e, Error::CountOverflow, |e| e.record(1, &at_bin_7, &vec![-1.0; tasks.len()]));
+    let epoch = (1u32 << 24) + 1;
+    let at_edge = crafted_at(&e, epoch, 7, 0.0, 0.0, u32::MAX - 3);
+    let record_into_7 = |k: usize| {
+        let mut e = Engine::restore(&at_edge).unwrap();
+        let tasks = e.next_tasks(epoch).unwrap().to_vec();
+        // k tasks in bin 7, the others in bin 3.
+        let placed: Vec<_> = (0..tasks.len()).map(|i| e.space().centre(if i < k { 7 } else { 3 })).collect();
+        (e, placed)
+    };
+    // Three more reach exactly u32::MAX: accepted (the old check counted the record's 40 tasks).
+    let (mut e3, placed) = record_into_7(3);
+    assert_eq!(e3.record(epoch, &placed, &vec![-1.0; placed.len()]), Ok(()));
+    // Four would pass it: refused, the engine unchanged.
+    let (mut e4, placed) = record_into_7(4);
+    refused(&mut e4, Error::CountOverflow, |e| e.record(epoch, &placed, &vec![-1.0; placed.len()]));
+}
+
+#[test]
+fn the_epoch_counter_ends_with_its_own_error_and_never_wraps() {
+    let mut e = engine(Config::paper_velocity());
+    run(&mut e, 1, synthetic_score);
+    let mut e = Engine::restore(&crafted_at(&e, u32::MAX - 1, 7, 0.0, 0.0, 1)).unwrap();
+    let tasks = e.next_tasks(u32::MAX - 1).unwrap().to_vec();
+    e.record(u32::MAX - 1, &tasks, &vec![-1.0; tasks.len()]).unwrap();
+    assert_eq!(e.epoch(), u32::MAX);
+    refused(&mut e, Error::EpochsExhausted, |e| e.next_tasks(u32::MAX).map(|_| ()));
+    refused(&mut e, Error::OutOfOrder, |e| e.record(u32::MAX, &tasks, &vec![-1.0; tasks.len()]));
 }
 
 #[test]
@@ -386,7 +431,12 @@ fn resealed_mutations_of_snapshots_are_refused_or_restore_to_working_engines() {
                 assert!(e.f().iter().chain(&f_bar(&e)).all(|x| x.is_finite()), "round {round}");
                 if !e.awaiting_record() {
                     let epoch = e.epoch();
-                    let tasks = e.next_tasks(epoch).unwrap().to_vec();
+                    let tasks = match e.next_tasks(epoch) {
+                        Ok(tasks) => tasks.to_vec(),
+                        // A mutated epoch field at the counter's end.
+                        Err(Error::EpochsExhausted) if epoch == u32::MAX => continue,
+                        Err(other) => panic!("round {round}: {other:?}"),
+                    };
                     assert!(tasks.iter().all(|&t| e.space().contains(t)), "round {round}");
                     // A restored count at the edge makes this record refuse, as it must.
                     match e.record(epoch, &tasks, &vec![-1.0; tasks.len()]) {

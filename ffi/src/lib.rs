@@ -87,6 +87,8 @@ pub enum RmrlGtsStatus {
     RMRL_GTS_ERR_SCORE_OUT_OF_RANGE = 33,
     /// a bin's record count would pass 4294967295
     RMRL_GTS_ERR_COUNT_OVERFLOW = 34,
+    /// epochs run from 0 to 4294967294: the epoch counter is at its end
+    RMRL_GTS_ERR_EPOCHS_EXHAUSTED = 35,
 }
 
 /// The ABI's own statuses; every other one is an engine error.
@@ -127,6 +129,7 @@ impl From<Error> for RmrlGtsStatus {
             Error::InvalidRegion => RMRL_GTS_ERR_INVALID_REGION,
             Error::ScoreOutOfRange => RMRL_GTS_ERR_SCORE_OUT_OF_RANGE,
             Error::CountOverflow => RMRL_GTS_ERR_COUNT_OVERFLOW,
+            Error::EpochsExhausted => RMRL_GTS_ERR_EPOCHS_EXHAUSTED,
         }
     }
 }

@@ -35,5 +35,5 @@ fn each_status_in_the_header_carries_its_message() {
         assert_eq!(comment, message, "{name}");
         checked += 1;
     }
-    assert_eq!(checked, 29, "4 ABI statuses and the core's 25 errors");
+    assert_eq!(checked, 30, "4 ABI statuses and the core's 26 errors");
 }

@@ -58,7 +58,7 @@ fn raise(py: Python<'_>, error: Error) -> PyErr {
         | TaskCountOverCapacity
         | InvalidEpochCount
         | InvalidIntervalCount => ConfigError::new_err(message),
-        WrongEpoch | OutOfOrder | NoRegions => CallOrderError::new_err(message),
+        WrongEpoch | OutOfOrder | NoRegions | EpochsExhausted => CallOrderError::new_err(message),
         LengthMismatch | EmptyRecord | LengthOverCapacity | NonFiniteScore | TaskOutsideBox | BufferTooSmall | InvalidRegion
         | ScoreOutOfRange | CountOverflow => InvalidInputError::new_err(message),
         BadSnapshot | SnapshotVersion => SnapshotError::new_err(message),
