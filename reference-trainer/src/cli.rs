@@ -348,7 +348,10 @@ impl RunLock {
     pub(crate) fn take(dir: &Path) -> CliResult<RunLock> {
         let folder = fs::File::open(dir).map_err(io(dir))?;
         match folder.try_lock() {
-            Ok(()) => Ok(RunLock { _folder: folder }),
+            Ok(()) => {
+                remove_stale_temporaries(dir);
+                Ok(RunLock { _folder: folder })
+            }
             Err(fs::TryLockError::WouldBlock) => Err(format!(
                 "{}: another rmrl-gts process is writing this run (train, eval, plot or campaign): let it end or stop it first",
                 dir.display()
@@ -359,6 +362,22 @@ impl RunLock {
                 eprintln!("warning: {}: the run folder cannot be locked ({e}): make sure no other process writes it", dir.display());
                 Ok(RunLock { _folder: folder })
             }
+        }
+    }
+}
+
+/// Removes `NAME.PID.tmp` files in `dir` that `write_atomic` left behind when its
+/// process died (killed, or its disk full) before the rename. Only under the
+/// run's lock, and only where no process PID is alive, so no live writer's
+/// temporary is touched.
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(stem) = name.to_str().and_then(|n| n.strip_suffix(".tmp")) else { continue };
+        let Some(pid) = stem.rsplit_once('.').and_then(|(_, pid)| pid.parse::<u32>().ok()) else { continue };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = fs::remove_file(entry.path());
         }
     }
 }
@@ -500,11 +519,10 @@ pub(crate) fn read_provenance(files: &RunFiles) -> CliResult<Provenance> {
 /// The learning curve and the training samples (Fig. 5) of a run, from its CSVs.
 pub(crate) fn training_figures(files: &RunFiles, config: &RunConfig) -> CliResult<()> {
     let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
-    let in_file = |path: &Path, e: String| format!("{}: {e}", path.display());
-    plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve).map_err(|e| in_file(&files.epochs, e))?;
+    plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve)?;
     let space = Space::of(&config.engine_config()).map_err(|e| format!("engine config: {e}"))?;
     let samples = read_csv::<TaskRecord>(&files.training)?;
-    plots::training_samples(&samples, &space, &format!("Training tasks: {title}"), &files.samples).map_err(|e| in_file(&files.training, e))
+    plots::training_samples(&samples, &space, &format!("Training tasks: {title}"), &files.samples)
 }
 
 /// Redraws a run's training figures.
@@ -579,7 +597,12 @@ pub(crate) fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>, 
             finished(&files, &checkpoint)?;
         }
         configs.push(checkpoint.config);
-        evals.push(read_csv::<EvalRecord>(&files.eval)?);
+        let records = read_csv::<EvalRecord>(&files.eval)?;
+        // Checked before anything is written: a NaN would leave a half-written aggregate.
+        if let Some(row) = records.iter().position(|r| ![r.task_x, r.task_y, r.pre, r.post].iter().all(|x| x.is_finite())) {
+            return Err(format!("{}: row {} holds a value that is not finite", files.eval.display(), row + 1));
+        }
+        evals.push(records);
     }
     let config = &configs[0];
     if configs

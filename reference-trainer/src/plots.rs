@@ -43,8 +43,10 @@ macro_rules! render {
     ($stem:expr, $size:expr, $draw:expr) => {{
         fonts();
         let stem: &Path = $stem;
-        $draw(BitMapBackend::new(&figure_file(stem, "png"), $size).into_drawing_area())?;
-        $draw(SVGBackend::new(&figure_file(stem, "svg"), $size).into_drawing_area())
+        // Every error names the figure file it was drawing or writing.
+        let (png, svg) = (figure_file(stem, "png"), figure_file(stem, "svg"));
+        $draw(BitMapBackend::new(&png, $size).into_drawing_area()).map_err(|e| format!("{}: {e}", png.display()))?;
+        $draw(SVGBackend::new(&svg, $size).into_drawing_area()).map_err(|e| format!("{}: {e}", svg.display()))
     }};
 }
 

@@ -233,3 +233,42 @@ fn stop_after_zero_is_a_usage_error_that_leaves_nothing() {
     assert!(stderr.contains("invalid value '0' for '--stop-after <STOP_AFTER>'"), "{stderr}");
     assert!(!dir.exists());
 }
+
+#[test]
+fn temporaries_of_dead_writers_go_when_the_run_is_next_locked() {
+    let run = trained("stale", "4", &["--stop-after", "1"]);
+    // Above Linux's largest pid (2²²): no such process can be alive.
+    let dead = run.join("checkpoint.json.4194305.tmp");
+    std::fs::write(&dead, "torn").unwrap();
+    let unrelated = run.join("notes.tmp");
+    std::fs::write(&unrelated, "mine").unwrap();
+    let (code, stderr) = rmrl_gts(&["train", "--resume", "--out", run.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!dead.exists(), "a dead writer's temporary is removed under the lock");
+    assert!(unrelated.exists(), "files not named NAME.PID.tmp are left alone");
+}
+
+#[test]
+fn aggregate_checks_every_value_before_writing_anything() {
+    let run = trained("nan", "4", &[]);
+    let out = run.to_str().unwrap();
+    let (code, stderr) = rmrl_gts(&["eval", "--run", out, "--stride", "100", "--episodes", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let eval = run.join("eval.csv");
+    let text = std::fs::read_to_string(&eval).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut fields: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+    *fields.last_mut().unwrap() = "NaN".into();
+    lines[1] = fields.join(",");
+    std::fs::write(&eval, lines.join("\n") + "\n").unwrap();
+    let agg = run.parent().unwrap().join("aggregate");
+    refused(&["aggregate", "--runs", out, "--out", agg.to_str().unwrap()], "eval.csv: row 1 holds a value that is not finite");
+    assert!(!agg.exists(), "nothing written");
+}
+
+#[test]
+fn a_figure_that_cannot_be_written_is_named() {
+    let run = trained("figure-path", "4", &[]);
+    let out = run.parent().unwrap().join("missing/sub/curves");
+    refused(&["compare", "--runs", run.to_str().unwrap(), "--out", out.to_str().unwrap()], "missing/sub/curves.png: ");
+}
