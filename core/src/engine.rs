@@ -197,7 +197,8 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         if epoch == 0 && self.config.strategy.restricts_regions() {
             self.schedule = Some(Schedule::from_epoch_zero(&self.space, tasks, scores));
         }
-        // next_tasks refuses the last u32, so this cannot wrap.
+        // next_tasks refuses the last u32 and restore a state awaiting its record, so
+        // this cannot wrap.
         self.epoch += 1;
         self.awaiting_record = false;
         Ok(())

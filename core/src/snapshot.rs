@@ -240,6 +240,10 @@ impl<'a> Checked<'a> {
         let rng = Pcg32::from_words(state, increment).ok_or(Error::BadSnapshot)?;
         let epoch = r.u32()?;
         let awaiting_record = r.flag()?;
+        // next_tasks refuses the last epoch, so no engine awaits its record.
+        if awaiting_record && epoch == u32::MAX {
+            return Err(Error::BadSnapshot);
+        }
         let has_schedule = r.flag()?;
         let (tau_mean, expansions) = (r.f64()?, r.u32()?);
         let (d_min, d_max) = space.difficulty_range();

@@ -356,6 +356,17 @@ fn the_epoch_counter_ends_with_its_own_error_and_never_wraps() {
     assert_eq!(e.epoch(), u32::MAX);
     refused(&mut e, Error::EpochsExhausted, |e| e.next_tasks(u32::MAX).map(|_| ()));
     refused(&mut e, Error::OutOfOrder, |e| e.record(u32::MAX, &tasks, &vec![-1.0; tasks.len()]));
+    // Nor can a snapshot make an engine await the record of the last epoch.
+    let mut drawn = engine(Config::paper_velocity());
+    run(&mut drawn, 1, synthetic_score);
+    drawn.next_tasks(1).unwrap();
+    let mut bytes = snapshot(&drawn);
+    bytes[EPOCH_AT..EPOCH_AT + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+    seal(&mut bytes);
+    assert_eq!(Engine::restore(&bytes).err(), Some(Error::BadSnapshot));
+    bytes[EPOCH_AT..EPOCH_AT + 4].copy_from_slice(&(u32::MAX - 1).to_le_bytes());
+    seal(&mut bytes);
+    assert!(Engine::restore(&bytes).is_ok(), "awaiting the record of the epoch before it is reachable");
 }
 
 #[test]
