@@ -20,5 +20,5 @@ echo "Ray, one run at a time on 1 thread:                $(ray c 1 1) s"
 echo "Ray, two runs at a time on 1 thread each:          $(ray d 2 1) s"
 # Same results: everything but the wall-time columns (and the byte count they change) and Ray's log.
 for d in b c d; do
-  diff -rq -x epochs.csv -x checkpoint.json -x ray-campaign.log "$work/a" "$work/$d" >/dev/null && echo "$d: the same files as rmrl-gts campaign"
+  diff -rq -x timings.csv -x provenance.json -x checkpoint.json -x ray-campaign.log "$work/a" "$work/$d" >/dev/null && echo "$d: the same files as rmrl-gts campaign"
 done

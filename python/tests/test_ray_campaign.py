@@ -16,7 +16,6 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BINARY = os.environ.get("RMRL_GTS_BIN", str(ROOT / "target" / "release" / "rmrl-gts"))
-TIMING_COLUMNS = {"sampling_s", "physics_s", "inner_s", "meta_gradient_s", "cg_s", "line_search_s"}
 
 PLAN = """
 title = "two runs"
@@ -41,21 +40,18 @@ arms = ["rmrl_gts"]
 
 
 def contents(folder):
-    """Every result file with its bytes: epochs.csv without its wall times,
-    checkpoint.json without epochs.csv's byte length (those timings' digits);
-    the scheduler's log and write_atomic's leftovers aside."""
+    """Every result file with its bytes but those that differ between two runs
+    of one seed: timings.csv (wall times), provenance.json (one stretch per
+    process) and checkpoint.json's byte length of timings.csv; the scheduler's
+    log and write_atomic's leftovers aside."""
     files = {}
     for path in sorted(folder.rglob("*")):
-        if path.is_dir() or path.suffix == ".tmp" or path.name == "ray-campaign.log":
+        if path.is_dir() or path.suffix == ".tmp" or path.name in ("ray-campaign.log", "timings.csv", "provenance.json"):
             continue
         data = path.read_bytes()
-        if path.name == "epochs.csv":
-            rows = [line.split(",") for line in data.decode().splitlines()]
-            keep = [i for i, h in enumerate(rows[0]) if h not in TIMING_COLUMNS]
-            data = "\n".join(",".join(row[i] for i in keep) for row in rows).encode()
         if path.name == "checkpoint.json":
             value = json.loads(data)
-            del value["csv_lengths"]["epochs"]
+            del value["csv_lengths"]["timings"]
             data = json.dumps(value).encode()
         files[str(path.relative_to(folder))] = data
     return files
