@@ -24,6 +24,11 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#define RMRL_GTS_VERSION_MAJOR 0
+#define RMRL_GTS_VERSION_MINOR 1
+#define RMRL_GTS_VERSION_PATCH 0
+#define RMRL_GTS_VERSION_STRING "0.1.0"
+
 
 // [τmin, τmax] with 0 ≤ τmin; difficulty τ.
 #define RMRL_GTS_SPACE_ONE_SIDED_1D 0

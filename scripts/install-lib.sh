@@ -8,7 +8,12 @@ version=$(sed -n 's/^version = "\(.*\)"/\1/p' "$root/Cargo.toml" | head -n 1)
 cargo build --release -p rmrl-gts-ffi --quiet --manifest-path "$root/Cargo.toml"
 install -d "$prefix/lib/pkgconfig" "$prefix/include"
 install -m 644 "$root/target/release/librmrl_gts.a" "$prefix/lib/"
-install -m 755 "$root/target/release/librmrl_gts.so" "$prefix/lib/"
+# The versioned file, its SONAME link (librmrl_gts.so.MAJOR, what programs load) and
+# the development link (librmrl_gts.so, what -lrmrl_gts finds), as distributions lay them.
+major=${version%%.*}
+install -m 755 "$root/target/release/librmrl_gts.so" "$prefix/lib/librmrl_gts.so.$version"
+ln -sf "librmrl_gts.so.$version" "$prefix/lib/librmrl_gts.so.$major"
+ln -sf "librmrl_gts.so.$major" "$prefix/lib/librmrl_gts.so"
 install -m 644 "$root/include/rmrl_gts.h" "$prefix/include/"
 cat > "$prefix/lib/pkgconfig/rmrl_gts.pc" <<PC
 prefix=$prefix

@@ -14,9 +14,16 @@ cflags="-std=c11 -Wall -Wextra -Werror -pedantic -I$root/include"
 cxxflags="-std=c++17 -Wall -Wextra -Werror -pedantic -I$root/include"
 
 cc $cflags tests/c/curriculum.c "$lib/librmrl_gts.a" $static_libs -o "$out/c_static"
-cc $cflags tests/c/curriculum.c -L"$lib" -lrmrl_gts -Wl,-rpath,"$lib" -lm -o "$out/c_shared"
+# The build tree has librmrl_gts.so only; programs linked against it load its SONAME
+# (librmrl_gts.so.MAJOR), so they link against a folder laid out as an install is.
+major=$(sed -n 's/^version = "\([0-9]*\)\..*/\1/p' Cargo.toml | head -n 1)
+shared="$out/lib"
+mkdir -p "$shared"
+cp "$lib/librmrl_gts.so" "$shared/librmrl_gts.so.$major"
+ln -s "librmrl_gts.so.$major" "$shared/librmrl_gts.so"
+cc $cflags tests/c/curriculum.c -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -lm -o "$out/c_shared"
 c++ $cxxflags tests/cpp/curriculum.cpp "$lib/librmrl_gts.a" $static_libs -o "$out/cpp_static"
-c++ $cxxflags tests/cpp/curriculum.cpp -L"$lib" -lrmrl_gts -Wl,-rpath,"$lib" -o "$out/cpp_shared"
+c++ $cxxflags tests/cpp/curriculum.cpp -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -o "$out/cpp_shared"
 
 run() {
   echo "== $1"
@@ -33,10 +40,20 @@ run readme_example && echo "README example: 1 passed, 0 failed"
 echo "== python ctypes"
 python3 tests/python/drive.py "$lib/librmrl_gts.so"
 
+echo "== shared library: SONAME and exported symbols"
+soname=$(readelf -d "$lib/librmrl_gts.so" | sed -n 's/.*Library soname: \[\(.*\)\]/\1/p')
+[ "$soname" = "librmrl_gts.so.$major" ] || { echo "SONAME is '$soname', not librmrl_gts.so.$major" >&2; exit 1; }
+foreign=$(nm -D --defined-only "$lib/librmrl_gts.so" | awk '{print $3}' | grep -v '^rmrl_gts_' || true)
+[ -z "$foreign" ] || { echo "librmrl_gts.so exports symbols beyond rmrl_gts_*: $foreign" >&2; exit 1; }
+echo "SONAME $soname; $(nm -D --defined-only "$lib/librmrl_gts.so" | wc -l) symbols, every one rmrl_gts_*"
+
 echo "== pkg-config"
 prefix="$out/prefix"
 bash scripts/install-lib.sh "$prefix" >/dev/null
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 cc $cflags tests/c/curriculum.c $(pkg-config --cflags --libs rmrl_gts) -Wl,-rpath,"$prefix/lib" -lm -o "$out/c_pkgconfig"
 "$out/c_pkgconfig" | tail -n 1
+# The installed program loads the library by its SONAME link.
+readelf -d "$out/c_pkgconfig" | grep -q "Shared library: \[librmrl_gts.so.$major\]" || { echo "c_pkgconfig does not need librmrl_gts.so.$major" >&2; exit 1; }
+[ -L "$prefix/lib/librmrl_gts.so" ] && [ -L "$prefix/lib/librmrl_gts.so.$major" ] || { echo "the .so links are not installed" >&2; exit 1; }
 pkg-config --static --libs rmrl_gts | grep -q -- "-lpthread" || { echo "rmrl_gts.pc lacks its static libs"; exit 1; }

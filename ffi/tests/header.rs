@@ -37,3 +37,19 @@ fn each_status_in_the_header_carries_its_message() {
     }
     assert_eq!(checked, 30, "4 ABI statuses and the core's 26 errors");
 }
+
+#[test]
+fn the_header_version_macros_are_cargos_and_the_librarys() {
+    let header = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../include/rmrl_gts.h")).unwrap();
+    let define = |name: &str| -> String {
+        let prefix = format!("#define {name} ");
+        header.lines().find_map(|l| l.strip_prefix(&prefix)).unwrap_or_else(|| panic!("{name} is not defined")).trim().to_string()
+    };
+    assert_eq!(define("RMRL_GTS_VERSION_MAJOR"), env!("CARGO_PKG_VERSION_MAJOR"));
+    assert_eq!(define("RMRL_GTS_VERSION_MINOR"), env!("CARGO_PKG_VERSION_MINOR"));
+    assert_eq!(define("RMRL_GTS_VERSION_PATCH"), env!("CARGO_PKG_VERSION_PATCH"));
+    assert_eq!(define("RMRL_GTS_VERSION_STRING"), format!("\"{}\"", env!("CARGO_PKG_VERSION")));
+    // SAFETY: rmrl_gts_version returns a static NUL-terminated string.
+    let library = unsafe { std::ffi::CStr::from_ptr(rmrl_gts::rmrl_gts_version()) }.to_str().unwrap();
+    assert_eq!(library, env!("CARGO_PKG_VERSION"));
+}

@@ -203,6 +203,8 @@ static void bad_input_changes_nothing(void) {
     CHECK(strcmp(rmrl_gts_status_str(RMRL_GTS_ERR_NON_FINITE_SCORE), "a score is NaN or infinite") == 0);
     CHECK(strcmp(rmrl_gts_status_str(12345), "unknown status code") == 0);
     CHECK(strlen(rmrl_gts_version()) > 0);
+    /* The header this program was compiled with is the library's. */
+    CHECK(strcmp(rmrl_gts_version(), RMRL_GTS_VERSION_STRING) == 0);
 }
 
 int main(void) {
