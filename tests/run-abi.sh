@@ -47,6 +47,17 @@ foreign=$(nm -D --defined-only "$lib/librmrl_gts.so" | awk '{print $3}' | grep -
 [ -z "$foreign" ] || { echo "librmrl_gts.so exports symbols beyond rmrl_gts_*: $foreign" >&2; exit 1; }
 echo "SONAME $soname; $(nm -D --defined-only "$lib/librmrl_gts.so" | wc -l) symbols, every one rmrl_gts_*"
 
+echo "== ABI against include/rmrl_gts.abi"
+bash scripts/check-abi.sh "$root/include/rmrl_gts.h" "$lib/librmrl_gts.so"
+# The check catches a changed struct: RmrlGtsConfig.seed narrowed, at the same major.
+sed 's/uint64_t seed;/uint32_t seed;/' include/rmrl_gts.h > "$out/changed.h"
+if bash scripts/check-abi.sh "$out/changed.h" "$lib/librmrl_gts.so" 2> "$out/abi.err"; then
+  echo "check-abi accepted a changed struct" >&2; exit 1
+fi
+grep -q "without a major-version bump" "$out/abi.err" && grep -q "field RmrlGtsConfig.seed offset 56 size 8" "$out/abi.err" ||
+  { cat "$out/abi.err" >&2; exit 1; }
+echo "check-abi refuses a changed struct at the same major: 1 passed, 0 failed"
+
 echo "== pkg-config"
 prefix="$out/prefix"
 bash scripts/install-lib.sh "$prefix" >/dev/null
