@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs librmrl_gts (.so and .a), its header and rmrl_gts.pc under PREFIX
-# (default /usr/local). Usage: scripts/install-lib.sh [PREFIX]
+# Installs librmrl_gts (.so and .a), its header, rmrl_gts.pc and the CMake
+# package (lib/cmake/rmrl_gts) under PREFIX (default /usr/local). Usage: scripts/install-lib.sh [PREFIX]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 prefix=${1:-/usr/local}
@@ -27,4 +27,10 @@ Cflags: -I\${includedir}
 Libs: -L\${libdir} -lrmrl_gts
 Libs.private: -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
 PC
+# The CMake package: find_package(rmrl_gts) and the targets rmrl_gts::rmrl_gts(_static).
+install -d "$prefix/lib/cmake/rmrl_gts"
+minor=$(echo "$version" | cut -d. -f2)
+for f in rmrl_gtsConfig rmrl_gtsConfigVersion; do
+  sed -e "s/@VERSION@/$version/g" -e "s/@MAJOR@/$major/g" -e "s/@MINOR@/$minor/g" "$root/ffi/cmake/$f.cmake.in" > "$prefix/lib/cmake/rmrl_gts/$f.cmake"
+done
 echo "installed librmrl_gts $version under $prefix"

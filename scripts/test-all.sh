@@ -10,6 +10,8 @@ bash scripts/setup.sh
 bash scripts/setup-mujoco.sh
 # The kill-at-any-write test injects faults with strace (shipped with this machine kind).
 command -v strace >/dev/null || { apt-get update -qq && apt-get install -y -qq strace >/dev/null; }
+# The CMake package's consumers build with Debian's cmake.
+command -v cmake >/dev/null || { apt-get update -qq && apt-get install -y -qq cmake >/dev/null; }
 # Style, lints and docs hold with warnings as errors, MuJoCo feature included.
 cargo fmt --all --check
 cargo clippy --locked --workspace --all-targets --features rmrl-gts-trainer/mujoco -- -D warnings

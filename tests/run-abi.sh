@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds librmrl_gts, links the C11 and C++17 callers against both the static
 # and the shared library, runs them (under valgrind when present), runs the
-# Python ctypes caller, and checks the installed pkg-config file.
+# Python ctypes caller, checks the SONAME, the exported symbols and the ABI
+# against include/rmrl_gts.abi, and builds callers against an install through
+# pkg-config and through the CMake package (cmake: Debian's package).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -68,3 +70,18 @@ cc $cflags tests/c/curriculum.c $(pkg-config --cflags --libs rmrl_gts) -Wl,-rpat
 readelf -d "$out/c_pkgconfig" | grep -q "Shared library: \[librmrl_gts.so.$major\]" || { echo "c_pkgconfig does not need librmrl_gts.so.$major" >&2; exit 1; }
 [ -L "$prefix/lib/librmrl_gts.so" ] && [ -L "$prefix/lib/librmrl_gts.so.$major" ] || { echo "the .so links are not installed" >&2; exit 1; }
 pkg-config --static --libs rmrl_gts | grep -q -- "-lpthread" || { echo "rmrl_gts.pc lacks its static libs"; exit 1; }
+
+echo "== CMake package"
+cmake -S tests/cmake -B "$out/cmake" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$out/cmake" -j 2 >/dev/null
+for bin in c_shared c_static cpp_shared cpp_static; do
+  "$out/cmake/$bin" | tail -n 1
+done
+readelf -d "$out/cmake/c_shared" | grep -q "Shared library: \[librmrl_gts.so.$major\]" || { echo "the CMake-built program does not need librmrl_gts.so.$major" >&2; exit 1; }
+# A version the package does not satisfy is refused.
+sed 's/find_package(rmrl_gts 0.1 REQUIRED)/find_package(rmrl_gts 9.0 REQUIRED)/' tests/cmake/CMakeLists.txt > "$out/CMakeLists.newer"
+mkdir -p "$out/newer" && cp "$out/CMakeLists.newer" "$out/newer/CMakeLists.txt" && cp -r tests/c tests/cpp "$out/"
+if cmake -S "$out/newer" -B "$out/cmake-newer" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null 2>&1; then
+  echo "find_package(rmrl_gts 9.0) was satisfied by $version" >&2; exit 1
+fi
+echo "CMake: C and C++, shared and static, built and run; 9.0 refused: 1 passed, 0 failed"

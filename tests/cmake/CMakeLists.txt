@@ -1,0 +1,15 @@
+# A C and a C++ program built against an installed librmrl_gts through its
+# CMake package, each against the shared and the static library (tests/run-abi.sh).
+cmake_minimum_required(VERSION 3.16)
+project(rmrl_gts_consumers C CXX)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_CXX_STANDARD 17)
+find_package(rmrl_gts 0.1 REQUIRED)
+add_executable(c_shared ../c/readme_example.c)
+target_link_libraries(c_shared PRIVATE rmrl_gts::rmrl_gts)
+add_executable(c_static ../c/readme_example.c)
+target_link_libraries(c_static PRIVATE rmrl_gts::rmrl_gts_static)
+add_executable(cpp_shared ../cpp/curriculum.cpp)
+target_link_libraries(cpp_shared PRIVATE rmrl_gts::rmrl_gts)
+add_executable(cpp_static ../cpp/curriculum.cpp)
+target_link_libraries(cpp_static PRIVATE rmrl_gts::rmrl_gts_static)
