@@ -14,7 +14,7 @@ major=${version%%.*}
 install -m 755 "$root/target/release/librmrl_gts.so" "$prefix/lib/librmrl_gts.so.$version"
 ln -sf "librmrl_gts.so.$version" "$prefix/lib/librmrl_gts.so.$major"
 ln -sf "librmrl_gts.so.$major" "$prefix/lib/librmrl_gts.so"
-install -m 644 "$root/include/rmrl_gts.h" "$prefix/include/"
+install -m 644 "$root/include/rmrl_gts.h" "$root/include/rmrl_gts.hpp" "$prefix/include/"
 cat > "$prefix/lib/pkgconfig/rmrl_gts.pc" <<PC
 prefix=$prefix
 libdir=\${prefix}/lib

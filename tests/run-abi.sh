@@ -36,7 +36,10 @@ run() {
   fi
 }
 cc $cflags tests/c/readme_example.c "$lib/librmrl_gts.a" $static_libs -o "$out/readme_example"
-for bin in c_static c_shared cpp_static cpp_shared; do run "$bin"; done
+# The header-only C++ wrapper, include/rmrl_gts.hpp.
+c++ $cxxflags tests/cpp/wrapper.cpp "$lib/librmrl_gts.a" $static_libs -o "$out/wrapper_static"
+c++ $cxxflags tests/cpp/wrapper.cpp -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -o "$out/wrapper_shared"
+for bin in c_static c_shared cpp_static cpp_shared wrapper_static wrapper_shared; do run "$bin"; done
 run readme_example && echo "README example: 1 passed, 0 failed"
 
 echo "== python ctypes"
@@ -74,7 +77,7 @@ pkg-config --static --libs rmrl_gts | grep -q -- "-lpthread" || { echo "rmrl_gts
 echo "== CMake package"
 cmake -S tests/cmake -B "$out/cmake" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$out/cmake" -j 2 >/dev/null
-for bin in c_shared c_static cpp_shared cpp_static; do
+for bin in c_shared c_static cpp_shared cpp_static wrapper_shared; do
   "$out/cmake/$bin" | tail -n 1
 done
 readelf -d "$out/cmake/c_shared" | grep -q "Shared library: \[librmrl_gts.so.$major\]" || { echo "the CMake-built program does not need librmrl_gts.so.$major" >&2; exit 1; }
