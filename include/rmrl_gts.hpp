@@ -93,17 +93,33 @@ class Engine {
   /* The non-throwing constructor: an empty Engine (valid() false) with `ec` set on refusal. */
   Engine(const RmrlGtsConfig &config, std::error_code &ec) noexcept { detail::check(rmrl_gts_new(&config, &engine_), ec); }
 
+  /* An engine inside caller memory, without allocation: `size` bytes (at least
+   * size_for(config)) aligned to alignment(). The memory must outlive the Engine,
+   * which then frees nothing. */
+  Engine(void *memory, std::size_t size, const RmrlGtsConfig &config) : owned_(false) {
+    detail::check(rmrl_gts_init(memory, size, &config, &engine_));
+  }
+
+  /* The bytes and the alignment of caller memory an engine of `config` needs. */
+  static std::size_t size_for(const RmrlGtsConfig &config) {
+    std::size_t size = 0;
+    detail::check(rmrl_gts_engine_size_for(&config, &size));
+    return size;
+  }
+  static std::size_t alignment() noexcept { return rmrl_gts_engine_align(); }
+
   Engine(const Engine &) = delete;
   Engine &operator=(const Engine &) = delete;
-  Engine(Engine &&other) noexcept : engine_(std::exchange(other.engine_, nullptr)) {}
+  Engine(Engine &&other) noexcept : engine_(std::exchange(other.engine_, nullptr)), owned_(other.owned_) {}
   Engine &operator=(Engine &&other) noexcept {
     if (this != &other) {
-      rmrl_gts_free(engine_);
+      release();
       engine_ = std::exchange(other.engine_, nullptr);
+      owned_ = other.owned_;
     }
     return *this;
   }
-  ~Engine() { rmrl_gts_free(engine_); }
+  ~Engine() { release(); }
 
   /* Whether this Engine owns an engine (false once moved from, or after a refused construction). */
   bool valid() const noexcept { return engine_ != nullptr; }
@@ -201,6 +217,10 @@ class Engine {
   }
 
  private:
+  void release() noexcept {
+    if (owned_) rmrl_gts_free(engine_);
+    engine_ = nullptr;
+  }
   std::size_t bins() const {
     Shape s = shape();
     return s.bins_x * s.bins_y;
@@ -214,6 +234,8 @@ class Engine {
   }
 
   RmrlGtsEngine *engine_ = nullptr;
+  /* Made by rmrl_gts_new (freed here), not by rmrl_gts_init in caller memory. */
+  bool owned_ = true;
 };
 
 }  // namespace rmrl_gts

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -143,6 +144,26 @@ int main() {
     other = std::move(moved);
     expect(other.valid() && !moved.valid() && other.save() == snapshot, "move assignment frees the old engine and takes the new");
     expect(thrown_status([&] { (void)engine.epoch(); }) == RMRL_GTS_ERR_NULL_POINTER, "a moved-from Engine refuses calls");
+
+    // Caller memory, no allocation: the same draws as a heap engine.
+    std::size_t size = rmrl_gts::Engine::size_for(config), align = rmrl_gts::Engine::alignment();
+    expect(size > 0 && size <= rmrl_gts_engine_size() && align > 0, "size_for() and alignment()");
+    std::vector<unsigned char> memory(size + align);
+    void* at = memory.data();
+    std::size_t room = memory.size();
+    expect(std::align(align, size, at, room) != nullptr, "aligned memory");
+    {
+        rmrl_gts::Engine placed(at, room, config);
+        rmrl_gts::Engine heap(config);
+        for (uint32_t epoch = 0; epoch < 3; ++epoch) {
+            std::vector<double> t = placed.next_tasks(epoch);
+            expect(t == heap.next_tasks(epoch), "the engine in caller memory draws the heap engine's tasks");
+            placed.record(epoch, t, scores_of(t));
+            heap.record(epoch, t, scores_of(t));
+        }
+        expect(placed.save() == heap.save(), "and ends in the same state");
+        expect(thrown_status([&] { rmrl_gts::Engine small(at, 16, config); }) != RMRL_GTS_OK, "too little memory is refused");
+    }
 
     std::printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
