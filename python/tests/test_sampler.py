@@ -54,3 +54,76 @@ def test_the_readme_python_example_runs():
     section = readme.split("## Using the engine from Python", 1)[1]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     exec(compile(code, "README.md", "exec"), {})
+
+
+# pytorch-maml-rl's own configs (configs/maml/*.yaml at 21d4ba1), as train.py loads them.
+NAVIGATION = {"env-name": "2DNavigation-v0", "env-kwargs": {"low": -0.5, "high": 0.5}, "meta-batch-size": 20, "num-batches": 500}
+HALFCHEETAH = {"env-name": "HalfCheetahVel-v2", "env-kwargs": {"low": 0.0, "high": 2.0, "max_episode_steps": 100}, "meta-batch-size": 40, "num-batches": 500}
+ANT = {"env-name": "AntVel-v2", "env-kwargs": {"low": 0.0, "high": 3.0}, "meta-batch-size": 40, "num-batches": 500}
+
+
+def test_a_pytorch_maml_rl_config_gives_its_space_box_batch_and_schedule():
+    nav = rmrl_gts.CurriculumTaskSampler.from_maml_rl_config(NAVIGATION, seed=4)
+    c = nav.engine.config
+    assert (c["kind"], c["tau_min"], c["tau_max"], c["tasks_per_epoch"], c["n_epoch"], c["seed"]) == ("symmetric_2d", -0.5, 0.5, 20, 500, 4)
+    assert nav.key == "goal" and all(t["goal"].shape == (2,) for t in nav.sample_tasks(20))
+    cheetah = rmrl_gts.CurriculumTaskSampler.from_maml_rl_config(HALFCHEETAH)
+    c = cheetah.engine.config
+    assert (c["kind"], c["tau_min"], c["tau_max"], c["tasks_per_epoch"]) == ("one_sided_1d", 0.0, 2.0, 40), "the config's own range"
+    assert cheetah.key == "velocity"
+    # Without a range in the config, the paper's [0, 3]; engine arguments override the rest.
+    bare = rmrl_gts.CurriculumTaskSampler.from_maml_rl_config({"env-name": "AntVel-v1"}, strategy="uniform")
+    assert (bare.engine.config["tau_min"], bare.engine.config["tau_max"], bare.engine.config["strategy"]) == (0.0, 3.0, "uniform")
+    assert rmrl_gts.CurriculumTaskSampler.from_maml_rl_config(ANT).engine.config["tau_max"] == 3.0
+
+
+def test_an_unknown_env_or_an_asymmetric_box_is_refused_by_name():
+    with pytest.raises(rmrl_gts.ConfigError, match="2DNavigation-vN, HalfCheetahVel-vN, AntVel-vN") as e:
+        rmrl_gts.CurriculumTaskSampler.from_maml_rl_config({"env-name": "HalfCheetahDir-v2"})
+    assert e.value.kind == "unsupported_env"
+    with pytest.raises(rmrl_gts.ConfigError, match="low = -high"):
+        rmrl_gts.CurriculumTaskSampler.from_maml_rl_config({"env-name": "2DNavigation-v0", "env-kwargs": {"low": 0.0, "high": 1.0}})
+
+
+class Episodes:
+    """What pytorch-maml-rl's get_returns reads of a BatchEpisodes: rewards, (horizon, episodes)."""
+
+    def __init__(self, rewards):
+        self.rewards = rewards
+
+
+def test_record_episodes_scores_each_task_itself_and_record_refuses_a_transposed_array():
+    config = dict(tasks_per_epoch=6, n_epoch=10, seed=2)
+    by_episodes, by_returns = rmrl_gts.CurriculumTaskSampler(**config), rmrl_gts.CurriculumTaskSampler(**config)
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        tasks = by_episodes.sample_tasks()
+        assert by_returns.sample_tasks() == tasks
+        rewards = [rng.normal(size=(100, 4)) for _ in tasks]  # horizon 100, 4 episodes a task
+        by_episodes.record_episodes(Episodes(r) for r in rewards)
+        returns = np.array([r.sum(axis=0) for r in rewards])  # (tasks, episodes), get_returns's shape
+        with pytest.raises(rmrl_gts.InvalidInputError, match=r"expected \(6,\) or \(6, episodes\), task first"):
+            by_returns.record(returns.T)  # (episodes, tasks): refused, not averaged the wrong way
+        by_returns.record(returns)
+        assert by_episodes.engine == by_returns.engine
+    by_episodes.sample_tasks()
+    with pytest.raises(rmrl_gts.InvalidInputError, match="5 episode batches for 6 tasks"):
+        by_episodes.record_episodes([Episodes(np.zeros((10, 2)))] * 5)
+    with pytest.raises(rmrl_gts.InvalidInputError, match=r"rewards of shape \(10,\)"):
+        by_episodes.record_episodes([Episodes(np.zeros(10))] * 6)
+
+
+def test_a_run_past_its_schedule_is_told_once():
+    sampler = rmrl_gts.CurriculumTaskSampler(tasks_per_epoch=4, n_epoch=2, seed=1)
+    for _ in range(2):
+        sampler.sample_tasks()
+        sampler.record(np.zeros(4))
+    sampler.sample_tasks()
+    with pytest.warns(UserWarning, match="epoch 2 is past the schedule's n_epoch = 2"):
+        sampler.record(np.zeros(4))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sampler.sample_tasks()
+        sampler.record(np.zeros(4))  # said once only
