@@ -20,12 +20,14 @@ from ._native import (
     InvalidInputError,
     SnapshotError,
 )
+from .learn2learn import CurriculumMetaEnv
 from .sampler import CurriculumTaskSampler
 
 __version__ = VERSION
 __all__ = [
     "Engine",
     "CurriculumTaskSampler",
+    "CurriculumMetaEnv",
     "EngineError",
     "ConfigError",
     "CallOrderError",

@@ -43,10 +43,22 @@ def test_navigation_goals_come_as_arrays_and_mistakes_raise():
         rmrl_gts.CurriculumTaskSampler(rmrl_gts.Engine(), seed=1)
 
 
-def test_the_example_script_runs_the_loop():
-    example = runpy.run_path(str(ROOT / "python" / "examples" / "pytorch_maml_rl.py"))
-    curriculum = example["main"](epochs=12, seed=1)
-    assert curriculum.epoch == 12 and curriculum.engine.regions()["expansions"] >= 1
+def test_the_example_runs_train_pys_loop_with_its_diff_for_both_kinds_of_env():
+    path = ROOT / "python" / "examples" / "pytorch_maml_rl.py"
+    example = runpy.run_path(str(path))
+    for env, key in [("2d-navigation", "goal"), ("halfcheetah-vel", "velocity")]:
+        curriculum = example["main"](env=env, batches=12, seed=1)
+        assert curriculum.epoch == 12 and curriculum.key == key
+        assert curriculum.engine.regions()["expansions"] >= 1, "the schedule moved by its second half"
+    # Every added line of the diff in the docstring is a line train_loop runs.
+    source = path.read_text()
+    loop = source.split("def train_loop", 1)[1].split("\ndef ", 1)[0]
+    docstring = source.split('"""', 2)[1]
+    added = [line.strip()[1:].strip() for line in docstring.splitlines() if line.strip().startswith("+") and not line.strip().startswith("+++")]
+    assert added[1:] == example["ADDED_LINES"], added
+    assert added[0] == "import rmrl_gts" and "\nimport rmrl_gts\n" in source
+    for line in example["ADDED_LINES"]:
+        assert line in loop, line
 
 
 def test_the_readme_python_example_runs():
@@ -127,3 +139,53 @@ def test_a_run_past_its_schedule_is_told_once():
         warnings.simplefilter("error")
         sampler.sample_tasks()
         sampler.record(np.zeros(4))  # said once only
+
+
+class Particles2D:
+    """learn2learn's Particles2DEnv as its MAML-TRPO script uses it: sample_tasks, set_task,
+    get_task, reset, step (reward: minus the distance to the goal)."""
+
+    def __init__(self):
+        self.rng = np.random.default_rng(0)
+        self.set_task(self.sample_tasks(1)[0])
+
+    def sample_tasks(self, num_tasks):
+        return [{"goal": goal} for goal in self.rng.uniform(-0.5, 0.5, size=(num_tasks, 2))]
+
+    def set_task(self, task):
+        self._task, self._goal = task, task["goal"]
+
+    def get_task(self):
+        return self._task
+
+    def reset(self):
+        self._state = np.zeros(2)
+        return self._state
+
+    def step(self, action):
+        self._state = self._state + np.clip(action, -0.1, 0.1)
+        return self._state, -float(np.linalg.norm(self._state - self._goal)), False, self._task
+
+
+def test_a_learn2learn_meta_env_draws_its_tasks_from_the_engine():
+    sampler = rmrl_gts.CurriculumTaskSampler(kind="symmetric_2d", tau_min=-0.5, tau_max=0.5, tasks_per_epoch=8, n_epoch=6, seed=3)
+    twin = rmrl_gts.Engine(kind="symmetric_2d", tau_min=-0.5, tau_max=0.5, tasks_per_epoch=8, n_epoch=6, seed=3)
+    env = rmrl_gts.CurriculumMetaEnv(Particles2D(), sampler)
+    for iteration in range(6):
+        valid_returns, goals = [], []
+        for task_config in env.sample_tasks(8):
+            goals.append(task_config["goal"])
+            env.set_task(task_config)
+            assert env.get_task() is task_config
+            env.reset()
+            # A stand-in for adaptation and the validation episodes: walk towards the goal.
+            rewards = [env.step(0.1 * np.sign(task_config["goal"]))[1] for _ in range(5)]
+            valid_returns.append(sum(rewards))
+        drawn = twin.next_tasks(iteration)
+        assert np.array_equal(np.array(goals), drawn), "the engine's tasks, in its order"
+        env.record(valid_returns)
+        twin.record(iteration, drawn, valid_returns)
+        assert sampler.engine == twin
+    with pytest.raises(rmrl_gts.InvalidInputError):
+        env.sample_tasks(5)
+    assert env.rng is env.env.rng, "the rest is the wrapped environment's"
