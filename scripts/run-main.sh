@@ -10,7 +10,16 @@ bash scripts/setup.sh
 out=${1:-runs/main}
 cargo build --locked --release -p rmrl-gts-trainer --quiet
 bin=target/release/rmrl-gts
-rm -rf "$out"
+# A fresh run each time: only a folder this script made before (a run folder) or
+# nothing is removed, so `run-main.sh .` or a typo cannot delete other files.
+if [ -e "$out" ]; then
+  if [ -d "$out" ] && [ -f "$out/config.toml" ] && [ -f "$out/checkpoint.json" ] && [ -z "$(find "$out" -mindepth 1 -type d -print -quit)" ]; then
+    rm -rf "$out"
+  else
+    echo "run-main: $out exists and is not a run folder of this script; choose another OUT" >&2
+    exit 1
+  fi
+fi
 "$bin" train --out "$out" --epochs 30
 "$bin" eval --run "$out"
 echo

@@ -114,10 +114,13 @@ pub struct TrainArgs {
     /// Continue the run in --out from its last checkpoint.
     #[arg(long)]
     pub resume: bool,
+    /// The benchmark (default: navigation).
     #[arg(long, value_enum)]
     pub env: Option<EnvKind>,
+    /// How each epoch's tasks are drawn (default: rmrl_gts).
     #[arg(long, value_enum)]
     pub strategy: Option<StrategyName>,
+    /// How a bin's scores are weighted by epoch (default: paper).
     #[arg(long, value_enum)]
     pub weight_mode: Option<WeightName>,
     /// N_epoch.
@@ -129,13 +132,16 @@ pub struct TrainArgs {
     /// Episodes per task and phase (N_samples).
     #[arg(long)]
     pub episodes: Option<usize>,
+    /// Steps per episode (H).
     #[arg(long)]
     pub horizon: Option<usize>,
     /// L of the training box [−L, L]² (navigation) or the top velocity.
     #[arg(long)]
     pub half_width: Option<f64>,
+    /// Seed of every random stream of the run (the engine's included).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Epochs between checkpoints (and after the last epoch).
     #[arg(long)]
     pub checkpoint_every: Option<u32>,
     /// Stop after this many epochs in this invocation (the schedule still spans --epochs).

@@ -12,8 +12,11 @@ use serde::{Deserialize, Serialize};
 pub enum StrategyName {
     /// MAML's uniform task sampling.
     Uniform,
+    /// Approach I alone: regions of difficulty that expand from the easy tasks (SPEC §4).
     Approach1,
+    /// Approach II alone: draws weighted by the epoch-weighted scores over the whole box (SPEC §5).
     Approach2,
+    /// Both: RMRL-GTS, the paper's method.
     RmrlGts,
 }
 
@@ -45,7 +48,9 @@ impl From<StrategyName> for Strategy {
 #[serde(rename_all = "snake_case")]
 #[value(rename_all = "snake_case")]
 pub enum WeightName {
+    /// The paper's epoch weights as printed: c_i = i, f = S/n (SPEC §5).
     Paper,
+    /// An epoch-weighted mean, c_i = i + 1, f = S/C (the ablation; SPEC §5).
     WeightedMean,
 }
 
