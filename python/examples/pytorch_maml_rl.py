@@ -61,39 +61,33 @@ ADDED_LINES = [
     "curriculum.record_episodes(valid_episodes)",
 ]
 
-# pytorch-maml-rl's own configs (configs/maml/*.yaml), as train.py loads them.
+# pytorch-maml-rl's own configs (configs/maml/*.yaml), as train.py loads them: the
+# algorithm's settings, which both share, and each benchmark's own.
+_MAML_TRPO = {
+    "fast-batch-size": 20,
+    "num-batches": 500,
+    "num-steps": 1,
+    "fast-lr": 0.1,
+    "gamma": 0.99,
+    "gae-lambda": 1.0,
+    "max-kl": 1.0e-2,
+    "cg-iters": 10,
+    "cg-damping": 1.0e-5,
+    "ls-max-steps": 15,
+    "ls-backtrack-ratio": 0.8,
+}
 CONFIGS: dict[str, dict[str, Any]] = {
     "2d-navigation": {
+        **_MAML_TRPO,
         "env-name": "2DNavigation-v0",
         "env-kwargs": {"low": -0.5, "high": 0.5},
-        "fast-batch-size": 20,
-        "num-batches": 500,
         "meta-batch-size": 20,
-        "num-steps": 1,
-        "fast-lr": 0.1,
-        "gamma": 0.99,
-        "gae-lambda": 1.0,
-        "max-kl": 1.0e-2,
-        "cg-iters": 10,
-        "cg-damping": 1.0e-5,
-        "ls-max-steps": 15,
-        "ls-backtrack-ratio": 0.8,
     },
     "halfcheetah-vel": {
+        **_MAML_TRPO,
         "env-name": "HalfCheetahVel-v2",
         "env-kwargs": {"low": 0.0, "high": 2.0, "normalization_scale": 10.0, "max_episode_steps": 100},
-        "fast-batch-size": 20,
-        "num-batches": 500,
         "meta-batch-size": 40,
-        "num-steps": 1,
-        "fast-lr": 0.1,
-        "gamma": 0.99,
-        "gae-lambda": 1.0,
-        "max-kl": 1.0e-2,
-        "cg-iters": 10,
-        "cg-damping": 1.0e-5,
-        "ls-max-steps": 15,
-        "ls-backtrack-ratio": 0.8,
     },
 }
 

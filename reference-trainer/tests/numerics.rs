@@ -10,22 +10,13 @@
 mod common;
 
 use common::{BIN, copy_tree, scratch};
+use rmrl_gts_trainer::simd::SimdPath;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The paths this CPU can run, as `RMRL_GTS_SIMD` names them.
 fn paths() -> Vec<&'static str> {
-    let mut out = vec!["baseline"];
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-            out.push("avx2");
-        }
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            out.push("avx512");
-        }
-    }
-    out
+    SimdPath::ALL.into_iter().filter(|p| p.supported()).map(SimdPath::name).collect()
 }
 
 fn rmrl_gts(args: &[&str], simd: Option<&str>) -> (bool, String) {
