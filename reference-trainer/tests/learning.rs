@@ -6,8 +6,8 @@
 //! margins, 5 and 50, sit below the whole spread (seed 0, the one tested: 17.1
 //! and 164 for uniform, 14.5 and 169 for rmrl_gts).
 
-use rmrl_gts_trainer::run_config::{RunConfig, StrategyName};
-use rmrl_gts_trainer::trainer::{Checkpoint, EpochRecord, State, run_epoch};
+use rmrl_gts_trainer::train::config::{RunConfig, StrategyName};
+use rmrl_gts_trainer::train::state::{Checkpoint, EpochRecord, State, run_epoch};
 
 fn run(strategy: StrategyName, seed: u64, epochs: u32) -> Vec<EpochRecord> {
     let config = RunConfig { strategy, tasks: 8, episodes: 10, epochs, seed, ..RunConfig::default() };

@@ -4,8 +4,8 @@
 #![cfg(feature = "mujoco")]
 
 use rmrl_gts_core::Pcg32;
-use rmrl_gts_trainer::env::Env;
-use rmrl_gts_trainer::env::velocity::{Robot, Velocity, models_dir};
+use rmrl_gts_trainer::algorithm::env::Env;
+use rmrl_gts_trainer::algorithm::env::velocity::{Robot, Velocity, models_dir};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
@@ -174,16 +174,16 @@ fn resets_are_noisy_around_qpos0_and_leave_no_log_file() {
 /// epochs (+0.57 to +1.16 after 5); the evaluation's own noise across its seeds
 /// is SD 0.17 (−46.50 … −45.98 for the untrained policy). Asserted: > 0.6.
 mod learning {
-    use rmrl_gts_trainer::env::EnvKind;
-    use rmrl_gts_trainer::eval::evaluate;
-    use rmrl_gts_trainer::run_config::{RunConfig, StrategyName};
-    use rmrl_gts_trainer::trainer::{State, run_epoch};
+    use rmrl_gts_trainer::algorithm::env::EnvKind;
+    use rmrl_gts_trainer::train::config::{RunConfig, StrategyName};
+    use rmrl_gts_trainer::train::eval::evaluate;
+    use rmrl_gts_trainer::train::state::{State, run_epoch};
 
     fn gain(strategy: StrategyName) -> (f64, f64) {
         let config = RunConfig { strategy, tasks: 6, episodes: 5, epochs: 10, seed: 0, ..RunConfig::for_env(EnvKind::HalfcheetahVel) };
         let mut state = State::new(config.clone()).unwrap();
         let tasks: Vec<[f64; 2]> = (0..6).map(|i| [0.25 + 0.5 * i as f64, 0.0]).collect();
-        let score = |theta: &[rmrl_gts_trainer::linalg::Real]| {
+        let score = |theta: &[rmrl_gts_trainer::numerics::linalg::Real]| {
             let r = evaluate(&config, theta, &tasks, 5, 99).unwrap();
             r.iter().map(|r| r.post).sum::<f64>() / r.len() as f64
         };

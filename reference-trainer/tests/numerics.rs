@@ -10,7 +10,7 @@
 mod common;
 
 use common::{BIN, copy_tree, scratch};
-use rmrl_gts_trainer::simd::SimdPath;
+use rmrl_gts_trainer::numerics::simd::SimdPath;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

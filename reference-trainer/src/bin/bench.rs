@@ -12,10 +12,10 @@
 //! since a single call's minimum hardly moves with the VM's load.
 
 use clap::ValueEnum;
-use rmrl_gts_trainer::env::EnvKind;
-use rmrl_gts_trainer::run_config::RunConfig;
-use rmrl_gts_trainer::simd::{SimdPath, cpu_model};
-use rmrl_gts_trainer::trainer::{EpochTiming, State, run_epoch};
+use rmrl_gts_trainer::algorithm::env::EnvKind;
+use rmrl_gts_trainer::numerics::simd::{SimdPath, cpu_model};
+use rmrl_gts_trainer::train::config::RunConfig;
+use rmrl_gts_trainer::train::state::{EpochTiming, State, run_epoch};
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -28,8 +28,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 #[cfg(feature = "mujoco")]
 fn physics_throughput(kind: EnvKind) {
     use rmrl_gts_core::Pcg32;
-    use rmrl_gts_trainer::env::Env;
-    use rmrl_gts_trainer::env::velocity::{FRAME_SKIP, Robot, Velocity};
+    use rmrl_gts_trainer::algorithm::env::Env;
+    use rmrl_gts_trainer::algorithm::env::velocity::{FRAME_SKIP, Robot, Velocity};
     use std::time::Instant;
     let robot = if kind == EnvKind::AntVel { Robot::Ant } else { Robot::HalfCheetah };
     let (rounds, steps) = (9, if robot == Robot::Ant { 500 } else { 3_000 });
@@ -75,8 +75,8 @@ fn physics_throughput(kind: EnvKind) {
 /// 2-64-64-2 net on 20 × 100 rows and HalfCheetah's 20-64-64-6 on 20 × 200.
 fn products() {
     use rmrl_gts_core::Pcg32;
-    use rmrl_gts_trainer::linalg::{Mat, Real, gemm};
-    use rmrl_gts_trainer::policy::{KlBatch, Linearisation, Objective, Policy, Scratch};
+    use rmrl_gts_trainer::algorithm::policy::{KlBatch, Linearisation, Objective, Policy, Scratch};
+    use rmrl_gts_trainer::numerics::linalg::{Mat, Real, gemm};
     use std::hint::black_box;
     use std::time::Instant;
     fn time(name: &str, reps: usize, mut f: impl FnMut()) {
@@ -130,7 +130,12 @@ fn main() {
         eprintln!("rmrl-gts-bench: {e}");
         std::process::exit(2);
     });
-    println!("numerics path: {} ({}); {}=baseline|avx2|avx512 forces one", path.name(), cpu_model(), rmrl_gts_trainer::simd::ENV_VAR);
+    println!(
+        "numerics path: {} ({}); {}=baseline|avx2|avx512 forces one",
+        path.name(),
+        cpu_model(),
+        rmrl_gts_trainer::numerics::simd::ENV_VAR
+    );
     if let Some(note) = SimdPath::bits_warning() {
         println!("{note}");
     }

@@ -3,11 +3,12 @@
 //! per-seed paired differences, sign agreement, a 95% bootstrap interval and
 //! the verdict on the paper's claim.
 
-use crate::env::EnvKind;
-use crate::eval::{EvalRecord, SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
-use crate::plots::seeds;
-use crate::run_config::{RunConfig, StrategyName, WeightName};
-use crate::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
+use crate::algorithm::env::EnvKind;
+use crate::experiment::metrics::{SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
+use crate::experiment::plots::seeds;
+use crate::experiment::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
+use crate::train::config::{RunConfig, StrategyName, WeightName};
+use crate::train::eval::EvalRecord;
 use serde::Serialize;
 
 /// Where no test velocity up to 5.0 scores below 0, "the smallest v with a

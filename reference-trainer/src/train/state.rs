@@ -2,12 +2,12 @@
 //! and adapts on each in parallel, records the post-adaptation scores back
 //! into the engine, and takes one TRPO meta-step.
 
-use crate::linalg::Real;
-use crate::maml::{Inner, StepReport, TaskStep, trpo_step};
-use crate::policy::Policy;
-use crate::rollout::sample;
-use crate::run_config::RunConfig;
-use crate::seeds::{Phase, stream};
+use crate::algorithm::maml::{Inner, StepReport, TaskStep, trpo_step};
+use crate::algorithm::policy::Policy;
+use crate::algorithm::rollout::sample;
+use crate::numerics::linalg::Real;
+use crate::numerics::seeds::{Phase, stream};
+use crate::train::config::RunConfig;
 use rayon::prelude::*;
 use rmrl_gts_core::{Engine, Point, SNAPSHOT_VERSION};
 use serde::{Deserialize, Serialize};

@@ -7,10 +7,10 @@
 //! F = mean_i J_iᵀ G_i J_i + damping·I, J_i = I − αH_i, G_i the KL's Hessian at θ'_i.
 //! Every product is an exact Hessian-vector product (see `policy`).
 
-use crate::advantage::batch_advantages;
-use crate::linalg::{Float, axpy, dot};
-use crate::policy::{Forward, KlBatch, Linearisation, Objective, Policy, Scratch};
-use crate::rollout::Batch;
+use crate::algorithm::advantage::batch_advantages;
+use crate::algorithm::policy::{Forward, KlBatch, Linearisation, Objective, Policy, Scratch};
+use crate::algorithm::rollout::Batch;
+use crate::numerics::linalg::{Float, axpy, dot};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -296,7 +296,7 @@ mod tests {
     //! Finite-difference proofs of the meta-gradient and of the Fisher product
     //! through adaptation, against the line search's own surrogate and KL.
     use super::*;
-    use crate::linalg::Mat;
+    use crate::numerics::linalg::Mat;
     use rmrl_gts_core::Pcg32;
 
     fn batch(rng: &mut Pcg32, obs_dim: usize, act_dim: usize, lengths: &[usize]) -> Batch<f64> {

@@ -3,7 +3,7 @@
 
 use super::curvature::{Scratch, r_delta_of_tanh};
 use super::{Forward, Objective, Policy};
-use crate::linalg::{Float, Mat, any_cpu, gemm};
+use crate::numerics::linalg::{Float, Mat, any_cpu, gemm};
 use std::ops::Range;
 
 /// What the gradient pass leaves for the Hessian-vector product: δ_l = ∂ℓ/∂z_l
@@ -24,7 +24,7 @@ pub(super) struct At<'a, F> {
 
 impl<F: Float> At<'_, F> {
     /// Layer l's input over `rows`: the observations, or the previous hidden layer.
-    pub(super) fn input(&self, l: usize, rows: Range<usize>) -> crate::linalg::View<'_, F> {
+    pub(super) fn input(&self, l: usize, rows: Range<usize>) -> crate::numerics::linalg::View<'_, F> {
         if l == 0 { self.obs.rows_view(rows) } else { self.fwd.hidden[l - 1].rows_view(rows) }
     }
 }

@@ -3,7 +3,7 @@
 //! any of it (see `simd`), so that a reader can check that claim run by run
 //! and `verify` has something to name when a replay differs.
 
-use crate::simd::{SimdPath, cpu_model};
+use crate::numerics::simd::{SimdPath, cpu_model};
 use serde::{Deserialize, Serialize};
 
 /// The trainer's version and the commit it was built from (`+dirty` when its

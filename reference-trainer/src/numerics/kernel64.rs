@@ -16,8 +16,8 @@
 //! floats against the m × k × 64 products. The tiling never splits the inner
 //! sum, so results depend neither on the path nor on threads.
 
-use crate::linalg::Strided;
-use crate::simd::SimdPath;
+use crate::numerics::linalg::Strided;
+use crate::numerics::simd::SimdPath;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 

@@ -1,19 +1,29 @@
-//! The command line end to end on a tiny run: train, resume, eval, and the
-//! files and figures each writes.
+//! The experiment layer end to end on a tiny run folder, as the command line
+//! drives it: train, resume, eval, aggregate, and the files and figures each writes.
 
-use rmrl_gts_trainer::cli::{AggregateArgs, EvalArgs, RunFiles, TrainArgs, aggregate, eval, train};
+use rmrl_gts_trainer::experiment::evaluation::{EvalRequest, aggregate_runs, eval};
+use rmrl_gts_trainer::experiment::run_dir::RunFiles;
+use rmrl_gts_trainer::experiment::training::{Overrides, TrainRequest, train};
 use std::path::PathBuf;
 
-fn tiny(out: PathBuf) -> TrainArgs {
-    TrainArgs {
+fn tiny(out: PathBuf) -> TrainRequest {
+    TrainRequest {
         out,
-        epochs: Some(4),
-        tasks: Some(4),
-        episodes: Some(3),
-        horizon: Some(20),
-        checkpoint_every: Some(2),
+        overrides: Overrides {
+            epochs: Some(4),
+            tasks: Some(4),
+            episodes: Some(3),
+            horizon: Some(20),
+            checkpoint_every: Some(2),
+            ..Default::default()
+        },
         ..Default::default()
     }
+}
+
+/// Episodes 2 on every 25th test task.
+fn quick(run: &std::path::Path, seed: Option<u64>) -> EvalRequest {
+    EvalRequest { episodes: Some(2), seed, stride: 25, ..EvalRequest::of(run) }
 }
 
 #[test]
@@ -23,7 +33,7 @@ fn train_resume_and_eval_write_their_results() {
     let files = RunFiles::new(&dir);
 
     // Two epochs, stop; resume to the end.
-    let first = train(&TrainArgs { stop_after: Some(2), ..tiny(dir.clone()) }).unwrap();
+    let first = train(&TrainRequest { stop_after: Some(2), ..tiny(dir.clone()) }).unwrap();
     assert_eq!(first.epoch, 2);
     assert!(train(&tiny(dir.clone())).is_err(), "an existing run is not overwritten");
     // A row torn by a kill mid-append, and a whole row of an epoch after the checkpoint:
@@ -34,7 +44,7 @@ fn train_resume_and_eval_write_their_results() {
     };
     append(&files.training, "2,0.1,0.2,-3");
     append(&files.epochs, "2,-1.0,-2.0,true,1.0,0.001,0.1,0.0,0.1,0.1,0.1,0.1\n");
-    let resumed = train(&TrainArgs { resume: true, ..tiny(dir.clone()) }).unwrap();
+    let resumed = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap();
     assert_eq!(resumed.epoch, 4);
 
     // The same run without the interruption ends with the same parameters.
@@ -51,7 +61,7 @@ fn train_resume_and_eval_write_their_results() {
         assert!(files.samples.with_extension(ext).metadata().unwrap().len() > 1000);
     }
 
-    let records = eval(&EvalArgs { run: dir.clone(), episodes: Some(2), seed: None, stride: 25, allow_unfinished: false }).unwrap();
+    let records = eval(&quick(&dir, None)).unwrap();
     assert_eq!(records.len(), 25, "every 25th of the 625 grid tasks");
     assert!(records.iter().all(|r| r.pre.is_finite() && r.post.is_finite()));
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&files.summary).unwrap()).unwrap();
@@ -62,20 +72,25 @@ fn train_resume_and_eval_write_their_results() {
 
     // A second seed, then SPEC §8's aggregate: mean per task over seeds, then the metric.
     let other = dir.join("seed1");
-    train(&TrainArgs { seed: Some(1), ..tiny(other.clone()) }).unwrap();
-    let other_records = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: None, stride: 25, allow_unfinished: false }).unwrap();
+    train(&{
+        let mut r = tiny(other.clone());
+        r.overrides.seed = Some(1);
+        r
+    })
+    .unwrap();
+    let other_records = eval(&quick(&other, None)).unwrap();
     // The evaluation's streams default to the training seed (SPEC §8): seed 1's run
     // evaluated with --seed 1 gives the same records bit for bit, and with another seed not.
-    let explicit = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: Some(1), stride: 25, allow_unfinished: false }).unwrap();
-    let bits = |r: &[rmrl_gts_trainer::eval::EvalRecord]| r.iter().map(|r| (r.pre.to_bits(), r.post.to_bits())).collect::<Vec<_>>();
+    let explicit = eval(&quick(&other, Some(1))).unwrap();
+    let bits = |r: &[rmrl_gts_trainer::train::eval::EvalRecord]| r.iter().map(|r| (r.pre.to_bits(), r.post.to_bits())).collect::<Vec<_>>();
     assert_eq!(bits(&explicit), bits(&other_records));
-    let elsewhere = eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: Some(7), stride: 25, allow_unfinished: false }).unwrap();
+    let elsewhere = eval(&quick(&other, Some(7))).unwrap();
     assert_ne!(bits(&elsewhere), bits(&other_records));
-    eval(&EvalArgs { run: other.clone(), episodes: Some(2), seed: None, stride: 25, allow_unfinished: false }).unwrap();
+    eval(&quick(&other, None)).unwrap();
     let out = dir.join("aggregate");
-    aggregate(&AggregateArgs { runs: vec![dir.clone(), other], out: out.clone(), allow_unfinished: false }).unwrap();
+    aggregate_runs(&[dir.clone(), other], &out, None, false).unwrap();
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let mean = |r: &[rmrl_gts_trainer::eval::EvalRecord]| r.iter().map(|r| r.post).sum::<f64>() / r.len() as f64;
+    let mean = |r: &[rmrl_gts_trainer::train::eval::EvalRecord]| r.iter().map(|r| r.post).sum::<f64>() / r.len() as f64;
     let expected = 0.5 * (mean(&records) + mean(&other_records));
     assert!((summary["mean_post"].as_f64().unwrap() - expected).abs() < 1e-9);
     std::fs::remove_dir_all(&dir).unwrap();
@@ -85,20 +100,20 @@ fn train_resume_and_eval_write_their_results() {
 fn resuming_a_checkpoint_of_an_older_engine_says_so_in_one_line() {
     let dir = std::env::temp_dir().join(format!("rmrl-gts-cli-old-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    train(&TrainArgs { stop_after: Some(2), ..tiny(dir.clone()) }).unwrap();
+    train(&TrainRequest { stop_after: Some(2), ..tiny(dir.clone()) }).unwrap();
     // Rewrite the snapshot's format version (bytes 8..12, hex digits 16..24) to 1.
     let path = dir.join("checkpoint.json");
     let mut checkpoint: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let hex = checkpoint["engine"].as_str().unwrap().to_string();
     checkpoint["engine"] = serde_json::Value::String(format!("{}01000000{}", &hex[..16], &hex[24..]));
     std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
-    let error = train(&TrainArgs { resume: true, ..tiny(dir.clone()) }).unwrap_err();
+    let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err();
     assert!(error.contains("snapshot format version 1, this build reads version 2"), "{error}");
     assert!(!error.contains('\n'), "{error}");
     // A snapshot that is not hex (here a non-ASCII character) is an error, not a panic.
     checkpoint["engine"] = serde_json::Value::String(format!("é{}", &hex[2..]));
     std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
-    let error = train(&TrainArgs { resume: true, ..tiny(dir.clone()) }).unwrap_err();
+    let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err();
     assert!(error.contains("the snapshot is not hex"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

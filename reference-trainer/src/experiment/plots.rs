@@ -1,8 +1,9 @@
 //! The figures: learning curves and the 2D heat map of the test grid (paper Fig. 9),
 //! each as PNG and SVG.
 
-use crate::eval::{CurvePoint, EvalRecord, SeedBand};
-use crate::trainer::{EpochRecord, TaskRecord};
+use crate::experiment::metrics::{CurvePoint, SeedBand};
+use crate::train::eval::EvalRecord;
+use crate::train::state::{EpochRecord, TaskRecord};
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 use plotters::style::{FontStyle, register_font};
@@ -16,7 +17,7 @@ fn fonts() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // DejaVu Sans ships in assets/ with its licence.
-        let _ = register_font("sans-serif", FontStyle::Normal, include_bytes!("../assets/DejaVuSans.ttf"));
+        let _ = register_font("sans-serif", FontStyle::Normal, include_bytes!("../../assets/DejaVuSans.ttf"));
     });
 }
 

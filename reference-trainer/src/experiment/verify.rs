@@ -6,9 +6,10 @@
 //! replays on whatever machine checks it; where it does not, the report names
 //! the first differing file, row and column.
 
-use crate::cli::{CliResult, RunFiles, io, read_config, read_provenance};
-use crate::simd::SimdPath;
-use crate::trainer::{State, run_epoch};
+use crate::experiment::io::{Result, io};
+use crate::experiment::run_dir::{RunFiles, load_checkpoint, read_config, read_provenance};
+use crate::numerics::simd::SimdPath;
+use crate::train::state::{State, run_epoch};
 use serde::Serialize;
 use std::fmt;
 use std::fs;
@@ -62,7 +63,7 @@ impl fmt::Display for Verdict {
 }
 
 /// CSV text of `rows` with its header, as the trainer appends it.
-fn csv_text<T: Serialize>(rows: &[T]) -> CliResult<String> {
+fn csv_text<T: Serialize>(rows: &[T]) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r).map_err(|e| e.to_string())?;
@@ -97,7 +98,7 @@ fn first_difference(file: &'static str, recorded: &str, recomputed: &str) -> Opt
 
 /// Re-trains the first `epochs` epochs of the run in `dir` (all of them when
 /// `epochs` is None or larger) and compares them with its CSVs.
-pub fn verify(dir: &Path, epochs: Option<u32>) -> CliResult<Verdict> {
+pub fn verify(dir: &Path, epochs: Option<u32>) -> Result<Verdict> {
     let files = RunFiles::new(dir);
     let config = read_config(&files.config)?;
     let read = |path: &Path| fs::read_to_string(path).map_err(io(path));
@@ -125,7 +126,7 @@ pub fn verify(dir: &Path, epochs: Option<u32>) -> CliResult<Verdict> {
     }
     // The whole run replayed: its final θ and engine must be the checkpoint's.
     if files.checkpoint.exists() {
-        let checkpoint = crate::cli::load_checkpoint(&files)?;
+        let checkpoint = load_checkpoint(&files)?;
         if checkpoint.epoch == verdict.epochs {
             verdict.compared_state = true;
             let mine = state.checkpoint()?;

@@ -1,7 +1,7 @@
 //! The linear feature baseline, GAE and advantage normalisation (SPEC §7).
 
-use crate::linalg::Float;
-use crate::rollout::Batch;
+use crate::algorithm::rollout::Batch;
+use crate::numerics::linalg::Float;
 use nalgebra::{DMatrix, DVector};
 
 /// Discounted return-to-go of every row.
@@ -92,7 +92,7 @@ pub fn batch_advantages<F: Float>(batch: &Batch<F>, gamma: f64, lambda: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linalg::Mat;
+    use crate::numerics::linalg::Mat;
 
     fn batch() -> Batch<f64> {
         // Two episodes: lengths 3 and 2, one-dimensional observations.

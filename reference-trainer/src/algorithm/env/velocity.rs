@@ -10,7 +10,7 @@
 //! observations are never stale; HalfCheetah reads no contact force and skips it.
 
 use super::{Env, EnvKind};
-use crate::seeds::standard_normal;
+use crate::numerics::seeds::standard_normal;
 use mujoco_rs::prelude::*;
 use rmrl_gts_core::Pcg32;
 use std::path::PathBuf;

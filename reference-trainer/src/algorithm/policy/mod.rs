@@ -18,8 +18,8 @@ mod curvature;
 pub use backprop::Backward;
 pub use curvature::{FirstLayerCache, KlBatch, Linearisation, Scratch};
 
-use crate::linalg::{Float, Mat, View, any_cpu, gemm};
-use crate::seeds::standard_normal;
+use crate::numerics::linalg::{Float, Mat, View, any_cpu, gemm};
+use crate::numerics::seeds::standard_normal;
 use rmrl_gts_core::Pcg32;
 
 /// log(1e-6): the log-std clamp.
@@ -202,7 +202,7 @@ pub(super) fn tanh_of_biased<F: Float>(z: &mut [F], b: &[F]) {
 #[cfg(test)]
 mod fixtures {
     pub(super) use super::{Linearisation, Objective, Policy, Scratch};
-    pub(super) use crate::linalg::{Float, Mat};
+    pub(super) use crate::numerics::linalg::{Float, Mat};
     use rmrl_gts_core::Pcg32;
 
     pub(super) struct Case {

@@ -3,7 +3,7 @@
 
 use super::backprop::{At, Backward, Sweep};
 use super::{Forward, Objective, Policy};
-use crate::linalg::{Float, Mat, any_cpu, axpy, dot_lanes, gemm};
+use crate::numerics::linalg::{Float, Mat, any_cpu, axpy, dot_lanes, gemm};
 use std::ops::Range;
 
 /// Batch-sized buffers of the curvature products, kept per task so that the

@@ -1,9 +1,9 @@
 //! Sampling episodes of a policy on one task, all episodes in lock-step so that
 //! each step's policy evaluation is one batched forward pass.
 
-use crate::env::EnvKind;
-use crate::linalg::{Float, Mat};
-use crate::policy::Policy;
+use crate::algorithm::env::EnvKind;
+use crate::algorithm::policy::Policy;
+use crate::numerics::linalg::{Float, Mat};
 use rmrl_gts_core::{Pcg32, Point};
 use std::ops::Range;
 use std::time::{Duration, Instant};

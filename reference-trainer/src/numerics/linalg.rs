@@ -7,7 +7,7 @@
 //! most 4 to vectorised loops (`skinny`). Each of the three computes in the
 //! canonical order that `simd` defines, so every CPU path gives the same bits.
 
-use crate::kernel64;
+use crate::numerics::kernel64;
 use std::fmt::Debug;
 use std::iter::Sum;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -293,13 +293,13 @@ macro_rules! any_cpu {
             unsafe fn avx2<F: Float>($($arg: $ty),*) $(-> $ret)? {
                 portable($($arg),*)
             }
-            match $crate::simd::SimdPath::active() {
+            match $crate::numerics::simd::SimdPath::active() {
                 // SAFETY: the active path is one the CPU has.
                 #[cfg(target_arch = "x86_64")]
-                $crate::simd::SimdPath::Avx512 => unsafe { avx512($($arg),*) },
+                $crate::numerics::simd::SimdPath::Avx512 => unsafe { avx512($($arg),*) },
                 // SAFETY: as above.
                 #[cfg(target_arch = "x86_64")]
-                $crate::simd::SimdPath::Avx2 => unsafe { avx2($($arg),*) },
+                $crate::numerics::simd::SimdPath::Avx2 => unsafe { avx2($($arg),*) },
                 _ => portable($($arg),*),
             }
         }

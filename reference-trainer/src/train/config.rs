@@ -1,7 +1,7 @@
 //! A run's configuration: SPEC §7's defaults, overridable from a TOML file and the CLI.
 
-use crate::env::EnvKind;
-use crate::maml::Hyper;
+use crate::algorithm::env::EnvKind;
+use crate::algorithm::maml::Hyper;
 use rmrl_gts_core::{Config, Strategy, WeightMode};
 use serde::{Deserialize, Serialize};
 
