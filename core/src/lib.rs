@@ -35,6 +35,7 @@
 mod config;
 mod engine;
 mod error;
+mod names;
 mod pool;
 mod rng;
 mod schedule;
@@ -46,6 +47,7 @@ pub mod spline;
 pub use config::{Config, SpaceKind, Strategy, WeightMode};
 pub use engine::{Engine, Engine1D, EngineOf};
 pub use error::Error;
+pub use names::Named;
 pub use rng::Pcg32;
 pub use schedule::{Region, Regions, Schedule};
 pub use snapshot::{MAX_SNAPSHOT_LEN, SNAPSHOT_VERSION};

@@ -8,11 +8,16 @@ raises an `EngineError` subclass and leaves the engine unchanged.
 """
 
 from ._native import (
+    ERROR_KINDS,
     MAX_BINS_PER_AXIS,
     MAX_SNAPSHOT_LEN,
     MAX_TASKS,
+    REGIONS,
     SNAPSHOT_VERSION,
+    SPACE_KINDS,
+    STRATEGIES,
     VERSION,
+    WEIGHT_MODES,
     CallOrderError,
     ConfigError,
     Engine,
@@ -38,4 +43,9 @@ __all__ = [
     "MAX_SNAPSHOT_LEN",
     "SNAPSHOT_VERSION",
     "VERSION",
+    "SPACE_KINDS",
+    "STRATEGIES",
+    "WEIGHT_MODES",
+    "REGIONS",
+    "ERROR_KINDS",
 ]

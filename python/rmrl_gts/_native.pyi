@@ -17,6 +17,11 @@ __all__ = [
     "SNAPSHOT_VERSION",
     "SnapshotError",
     "VERSION",
+    "SPACE_KINDS",
+    "STRATEGIES",
+    "WEIGHT_MODES",
+    "REGIONS",
+    "ERROR_KINDS",
 ]
 
 _SpaceKind = Literal["one_sided_1d", "symmetric_1d", "symmetric_2d"]
@@ -29,6 +34,13 @@ MAX_BINS_PER_AXIS: int
 MAX_SNAPSHOT_LEN: int
 SNAPSHOT_VERSION: int
 VERSION: str
+# The names the engine accepts, from the core's tables (the Literals above
+# spell the same; tests/test_engine.py checks that they agree).
+SPACE_KINDS: tuple[_SpaceKind, ...]
+STRATEGIES: tuple[_StrategyName, ...]
+WEIGHT_MODES: tuple[_WeightModeName, ...]
+REGIONS: tuple[_RegionName, ...]
+ERROR_KINDS: tuple[str, ...]
 
 class EngineError(Exception):
     """The engine refused a call; the engine is unchanged."""

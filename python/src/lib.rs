@@ -13,7 +13,7 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
-use rmrl_gts_core::{Config, Engine as Core, Error, MAX_SNAPSHOT_LEN, MAX_TASKS, Point, Region, SpaceKind, Strategy, WeightMode};
+use rmrl_gts_core::{Config, Engine as Core, Error, MAX_SNAPSHOT_LEN, MAX_TASKS, Named, Point, Region, SpaceKind, Strategy, WeightMode};
 
 create_exception!(
     _native,
@@ -42,7 +42,7 @@ create_exception!(
 create_exception!(_native, SnapshotError, EngineError, "A snapshot that is truncated, corrupted, or of another format version.");
 
 /// The exception of a core refusal: its class by kind, the core's message, and
-/// `kind`, the variant's name in snake case.
+/// `kind`, the core's stable snake-case name of the refusal.
 fn raise(py: Python<'_>, error: Error) -> PyErr {
     use Error::*;
     let message = error.message();
@@ -63,21 +63,10 @@ fn raise(py: Python<'_>, error: Error) -> PyErr {
         | ScoreOutOfRange | CountOverflow => InvalidInputError::new_err(message),
         BadSnapshot | SnapshotVersion => SnapshotError::new_err(message),
     };
-    let kind = snake_case(&format!("{error:?}"));
+    let kind = error.kind();
     // Setting an attribute on a fresh exception object cannot fail but for memory.
     let _ = err.value(py).setattr("kind", kind);
     err
-}
-
-fn snake_case(name: &str) -> String {
-    let mut out = String::new();
-    for (i, c) in name.chars().enumerate() {
-        if c.is_ascii_uppercase() && i > 0 {
-            out.push('_');
-        }
-        out.push(c.to_ascii_lowercase());
-    }
-    out
 }
 
 /// An InvalidInputError of the binding's own (shapes, dtypes, names), kind `bad_argument`.
@@ -87,30 +76,14 @@ fn bad_argument(py: Python<'_>, message: String) -> PyErr {
     err
 }
 
-/// A name of the C ABI and the trainer to its value, or a bad_argument naming the choices.
-fn parse<T: Copy>(py: Python<'_>, what: &str, name: &str, choices: &[(&str, T)]) -> PyResult<T> {
-    choices.iter().find(|(n, _)| *n == name).map(|&(_, v)| v).ok_or_else(|| {
-        let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+/// A value by its name in the core's table, or a ConfigError naming the choices.
+fn parse<T: Named>(py: Python<'_>, what: &str, name: &str) -> PyResult<T> {
+    T::from_name(name).map_err(|_| {
+        let names: Vec<&str> = T::ALL.iter().map(|v| v.name()).collect();
         let err = ConfigError::new_err(format!("{what} must be one of {}, not {name:?}", names.join(", ")));
         let _ = err.value(py).setattr("kind", format!("invalid_{what}"));
         err
     })
-}
-
-const KINDS: [(&str, SpaceKind); 3] =
-    [("one_sided_1d", SpaceKind::OneSided1D), ("symmetric_1d", SpaceKind::Symmetric1D), ("symmetric_2d", SpaceKind::Symmetric2D)];
-const STRATEGIES: [(&str, Strategy); 4] = [
-    ("uniform", Strategy::Uniform),
-    ("approach1", Strategy::Approach1),
-    ("approach2", Strategy::Approach2),
-    ("rmrl_gts", Strategy::RmrlGts),
-];
-const WEIGHT_MODES: [(&str, WeightMode); 2] = [("paper", WeightMode::Paper), ("weighted_mean", WeightMode::WeightedMean)];
-const REGIONS: [(&str, Option<Region>); 4] =
-    [("all", None), ("easy", Some(Region::Easy)), ("middle", Some(Region::Middle)), ("difficult", Some(Region::Difficult))];
-
-fn name_of<T: PartialEq>(choices: &[(&'static str, T)], value: T) -> &'static str {
-    choices.iter().find(|(_, v)| *v == value).map_or("?", |(n, _)| n)
 }
 
 /// A float64 array of `value`: numpy arrays of float64 as they are, anything
@@ -194,9 +167,9 @@ impl Engine {
     ) -> PyResult<Self> {
         let d = Config::paper_velocity();
         let config = Config {
-            kind: kind.map_or(Ok(d.kind), |k| parse(py, "kind", k, &KINDS))?,
-            strategy: strategy.map_or(Ok(d.strategy), |s| parse(py, "strategy", s, &STRATEGIES))?,
-            weight_mode: weight_mode.map_or(Ok(d.weight_mode), |w| parse(py, "weight_mode", w, &WEIGHT_MODES))?,
+            kind: kind.map_or(Ok(d.kind), |k| parse(py, "kind", k))?,
+            strategy: strategy.map_or(Ok(d.strategy), |s| parse(py, "strategy", s))?,
+            weight_mode: weight_mode.map_or(Ok(d.weight_mode), |w| parse(py, "weight_mode", w))?,
             tau_min: tau_min.unwrap_or(d.tau_min),
             tau_max: tau_max.unwrap_or(d.tau_max),
             bin_width: bin_width.unwrap_or(d.bin_width),
@@ -214,9 +187,9 @@ impl Engine {
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.core.config();
         let d = PyDict::new(py);
-        d.set_item("kind", name_of(&KINDS, c.kind))?;
-        d.set_item("strategy", name_of(&STRATEGIES, c.strategy))?;
-        d.set_item("weight_mode", name_of(&WEIGHT_MODES, c.weight_mode))?;
+        d.set_item("kind", c.kind.name())?;
+        d.set_item("strategy", c.strategy.name())?;
+        d.set_item("weight_mode", c.weight_mode.name())?;
         d.set_item("tau_min", c.tau_min)?;
         d.set_item("tau_max", c.tau_max)?;
         d.set_item("bin_width", c.bin_width)?;
@@ -332,7 +305,7 @@ impl Engine {
         }
         let mut point = [0.0; 2];
         point[..dim].copy_from_slice(&values);
-        Ok(name_of(&REGIONS, Some(self.core.region_of(point))))
+        Ok(self.core.region_of(point).name())
     }
 
     /// Per-bin f, the epoch-weighted score filled by the spline: shape `bins`.
@@ -352,7 +325,7 @@ impl Engine {
     /// (or all 0 for a region of zero measure).
     #[pyo3(signature = (region="all"))]
     fn p<'py>(&self, py: Python<'py>, region: &str) -> PyResult<Bound<'py, PyAny>> {
-        let region = REGIONS.iter().find(|(n, _)| *n == region).map(|&(_, r)| r).ok_or_else(|| raise(py, Error::InvalidRegion))?;
+        let region = Region::selection_from_name(region).map_err(|e| raise(py, e))?;
         let mut out = vec![0.0; self.core.space().bin_count()];
         self.core.probabilities(region, &mut out).map_err(|e| raise(py, e))?;
         self.per_bin(py, &out)
@@ -403,8 +376,8 @@ impl Engine {
         let c = self.core.config();
         format!(
             "Engine(kind={:?}, strategy={:?}, tau_min={:?}, tau_max={:?}, tasks_per_epoch={}, n_epoch={}, seed={}; epoch {}{})",
-            name_of(&KINDS, c.kind),
-            name_of(&STRATEGIES, c.strategy),
+            c.kind.name(),
+            c.strategy.name(),
             c.tau_min,
             c.tau_max,
             c.tasks_per_epoch,
@@ -431,5 +404,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_SNAPSHOT_LEN", MAX_SNAPSHOT_LEN)?;
     m.add("SNAPSHOT_VERSION", rmrl_gts_core::SNAPSHOT_VERSION)?;
     m.add("VERSION", rmrl_gts_core::VERSION)?;
+    // The names the engine accepts, from the core's one table of each.
+    m.add("SPACE_KINDS", PyTuple::new(py, SpaceKind::NAMES)?)?;
+    m.add("STRATEGIES", PyTuple::new(py, Strategy::NAMES)?)?;
+    m.add("WEIGHT_MODES", PyTuple::new(py, WeightMode::NAMES)?)?;
+    let mut regions = vec![Region::WHOLE_BOX];
+    regions.extend_from_slice(Region::NAMES);
+    m.add("REGIONS", PyTuple::new(py, regions)?)?;
+    m.add("ERROR_KINDS", PyTuple::new(py, Error::ALL.iter().map(|e| e.kind()))?)?;
     Ok(())
 }

@@ -10,8 +10,8 @@ use crate::experiment::run_dir::RunFiles;
 use crate::experiment::training::{self, Overrides, TrainRequest};
 use crate::experiment::verify;
 use crate::numerics::simd::SimdPath;
-use crate::train::config::{StrategyName, WeightName};
 use clap::{Args, Parser, Subcommand};
+use rmrl_gts_core::{Named, Strategy, WeightMode};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -115,11 +115,11 @@ pub struct TrainArgs {
     #[arg(long, value_enum)]
     pub env: Option<EnvKind>,
     /// How each epoch's tasks are drawn (default: rmrl_gts).
-    #[arg(long, value_enum)]
-    pub strategy: Option<StrategyName>,
+    #[arg(long, value_parser = named::<Strategy>())]
+    pub strategy: Option<Strategy>,
     /// How a bin's scores are weighted by epoch (default: paper).
-    #[arg(long, value_enum)]
-    pub weight_mode: Option<WeightName>,
+    #[arg(long, value_parser = named::<WeightMode>())]
+    pub weight_mode: Option<WeightMode>,
     /// N_epoch.
     #[arg(long)]
     pub epochs: Option<u32>,
@@ -166,7 +166,15 @@ pub struct EvalArgs {
     pub allow_unfinished: bool,
 }
 
-/// Runs a parsed command line.
+/// The values of one of the engine's enums by their names in the core's
+/// table, each with its one-line summary in `--help`.
+fn named<T: Named + Send + Sync>() -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(T::ALL.iter().map(|v| PossibleValue::new(v.name()).help(v.summary())))
+        .map(|name| T::from_name(&name).expect("clap admits only the table's names"))
+}
+
+/// `rmrl-gts campaign`'s arguments.
 #[derive(Args, Debug)]
 pub struct CampaignArgs {
     /// The plan file (configs/paper/*.toml).

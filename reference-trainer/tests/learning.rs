@@ -6,16 +6,17 @@
 //! margins, 5 and 50, sit below the whole spread (seed 0, the one tested: 17.1
 //! and 164 for uniform, 14.5 and 169 for rmrl_gts).
 
-use rmrl_gts_trainer::train::config::{RunConfig, StrategyName};
+use rmrl_gts_core::Strategy;
+use rmrl_gts_trainer::train::config::RunConfig;
 use rmrl_gts_trainer::train::state::{Checkpoint, EpochRecord, State, run_epoch};
 
-fn run(strategy: StrategyName, seed: u64, epochs: u32) -> Vec<EpochRecord> {
+fn run(strategy: Strategy, seed: u64, epochs: u32) -> Vec<EpochRecord> {
     let config = RunConfig { strategy, tasks: 8, episodes: 10, epochs, seed, ..RunConfig::default() };
     let mut state = State::new(config).unwrap();
     (0..epochs).map(|_| run_epoch(&mut state).unwrap().summary).collect()
 }
 
-fn assert_learns(strategy: StrategyName) {
+fn assert_learns(strategy: Strategy) {
     let r = run(strategy, 0, 12);
     let (first, last) = (&r[0], r.last().unwrap());
     assert!(r.iter().all(|e| e.accepted), "{strategy:?}: every meta-step within the trust region");
@@ -30,12 +31,12 @@ fn assert_learns(strategy: StrategyName) {
 
 #[test]
 fn maml_with_uniform_sampling_learns_2d_navigation() {
-    assert_learns(StrategyName::Uniform);
+    assert_learns(Strategy::Uniform);
 }
 
 #[test]
 fn maml_with_rmrl_gts_sampling_learns_2d_navigation() {
-    assert_learns(StrategyName::RmrlGts);
+    assert_learns(Strategy::RmrlGts);
 }
 
 #[test]

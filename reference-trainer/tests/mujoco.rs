@@ -174,12 +174,13 @@ fn resets_are_noisy_around_qpos0_and_leave_no_log_file() {
 /// epochs (+0.57 to +1.16 after 5); the evaluation's own noise across its seeds
 /// is SD 0.17 (−46.50 … −45.98 for the untrained policy). Asserted: > 0.6.
 mod learning {
+    use rmrl_gts_core::Strategy;
     use rmrl_gts_trainer::algorithm::env::EnvKind;
-    use rmrl_gts_trainer::train::config::{RunConfig, StrategyName};
+    use rmrl_gts_trainer::train::config::RunConfig;
     use rmrl_gts_trainer::train::eval::evaluate;
     use rmrl_gts_trainer::train::state::{State, run_epoch};
 
-    fn gain(strategy: StrategyName) -> (f64, f64) {
+    fn gain(strategy: Strategy) -> (f64, f64) {
         let config = RunConfig { strategy, tasks: 6, episodes: 5, epochs: 10, seed: 0, ..RunConfig::for_env(EnvKind::HalfcheetahVel) };
         let mut state = State::new(config.clone()).unwrap();
         let tasks: Vec<[f64; 2]> = (0..6).map(|i| [0.25 + 0.5 * i as f64, 0.0]).collect();
@@ -196,13 +197,13 @@ mod learning {
 
     #[test]
     fn half_cheetah_vel_learns_with_uniform_sampling() {
-        let (before, after) = gain(StrategyName::Uniform);
+        let (before, after) = gain(Strategy::Uniform);
         assert!(after > before + 0.6, "{before:.2} -> {after:.2}");
     }
 
     #[test]
     fn half_cheetah_vel_learns_with_rmrl_gts_sampling() {
-        let (before, after) = gain(StrategyName::RmrlGts);
+        let (before, after) = gain(Strategy::RmrlGts);
         assert!(after > before + 0.6, "{before:.2} -> {after:.2}");
     }
 }

@@ -8,6 +8,7 @@ use crate::experiment::metrics::{SeedBand, average_over_seeds, navigation_summar
 use crate::experiment::plots;
 use crate::experiment::report;
 use crate::experiment::run_dir::{RunFiles, RunLock, finished, load_checkpoint};
+use crate::train::config::Label;
 use crate::train::eval::{EvalRecord, evaluate};
 use crate::train::state::EpochRecord;
 use std::fs;

@@ -7,8 +7,10 @@ use crate::algorithm::env::EnvKind;
 use crate::experiment::metrics::{SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
 use crate::experiment::plots::seeds;
 use crate::experiment::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
-use crate::train::config::{RunConfig, StrategyName, WeightName};
+use crate::train::config::RunConfig;
+use crate::train::config::{Label, by_name};
 use crate::train::eval::EvalRecord;
+use rmrl_gts_core::{Strategy, WeightMode};
 use serde::Serialize;
 
 /// Where no test velocity up to 5.0 scores below 0, "the smallest v with a
@@ -203,8 +205,10 @@ pub struct Report {
     pub env: EnvKind,
     pub half_width: f64,
     pub epochs: u32,
-    pub baseline: StrategyName,
-    pub candidate: StrategyName,
+    #[serde(with = "by_name")]
+    pub baseline: Strategy,
+    #[serde(with = "by_name")]
+    pub candidate: Strategy,
     /// How the report names each side: the strategy's label unless the caller names its arms.
     pub baseline_label: String,
     pub candidate_label: String,
@@ -244,13 +248,13 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String
     let (base_seeds, cand_seeds) = (per_seed(&baseline), per_seed(&candidate));
     // The paper's claims are on RMRL-GTS with its epoch weights: its tables against
     // MAML, Fig. 6 against MAML and each approach alone. Other pairs get the statistics only.
-    let rmrl_gts = candidate_strategy == StrategyName::RmrlGts && candidate.iter().all(|(c, _)| c.weight_mode == WeightName::Paper);
+    let rmrl_gts = candidate_strategy == Strategy::RmrlGts && candidate.iter().all(|(c, _)| c.weight_mode == WeightMode::Paper);
     let applies = |claim: &Claim| {
         rmrl_gts
             && match claim {
-                Claim::Table(_) => baseline_strategy == StrategyName::Uniform,
+                Claim::Table(_) => baseline_strategy == Strategy::Uniform,
                 Claim::HighestOfTheFour => {
-                    matches!(baseline_strategy, StrategyName::Uniform | StrategyName::Approach1 | StrategyName::Approach2)
+                    matches!(baseline_strategy, Strategy::Uniform | Strategy::Approach1 | Strategy::Approach2)
                 }
             }
     };
@@ -371,7 +375,7 @@ fn sign_flip_text(p: f64, n: usize) -> String {
 mod tests {
     use super::*;
 
-    fn runs(strategy: StrategyName, seeds: &[u64], offset: f64) -> Runs {
+    fn runs(strategy: Strategy, seeds: &[u64], offset: f64) -> Runs {
         seeds
             .iter()
             .map(|&seed| {
@@ -385,8 +389,7 @@ mod tests {
 
     #[test]
     fn a_uniform_gain_of_two_over_five_seeds_is_reproduced() {
-        let report =
-            compare(runs(StrategyName::Uniform, &[0, 1, 2, 3, 4], 0.0), runs(StrategyName::RmrlGts, &[4, 3, 2, 1, 0], 2.0)).unwrap();
+        let report = compare(runs(Strategy::Uniform, &[0, 1, 2, 3, 4], 0.0), runs(Strategy::RmrlGts, &[4, 3, 2, 1, 0], 2.0)).unwrap();
         let row = &report.rows[0];
         assert_eq!(row.metric, "mean_post");
         // Seed-averaged: −15 − 2 = −17 for MAML, −15 for RMRL-GTS; paper at L = 0.5.
@@ -399,7 +402,7 @@ mod tests {
     }
 
     /// Velocity runs scoring `level` + 20 on v < 1.5 and `level` + `high` on v ≥ 1.5 (v = 0, 0.5, …, 5), per seed.
-    fn velocity_runs(strategy: StrategyName, high: &[f64], level: f64) -> Runs {
+    fn velocity_runs(strategy: Strategy, high: &[f64], level: f64) -> Runs {
         high.iter()
             .enumerate()
             .map(|(seed, &h)| {
@@ -417,11 +420,9 @@ mod tests {
     fn fig6s_claim_is_judged_against_each_approach_and_maml_on_high_velocities_only() {
         let row = |report: &Report, metric: &str| report.rows.iter().find(|r| r.metric == metric).unwrap().clone();
         // RMRL-GTS 3, 1, 2, 2 above Approach II on v ≥ 1.5 (8 of the 11 tasks), the same below.
-        let report = compare(
-            velocity_runs(StrategyName::Approach2, &[0.0; 4], 0.0),
-            velocity_runs(StrategyName::RmrlGts, &[3.0, 1.0, 2.0, 2.0], 0.0),
-        )
-        .unwrap();
+        let report =
+            compare(velocity_runs(Strategy::Approach2, &[0.0; 4], 0.0), velocity_runs(Strategy::RmrlGts, &[3.0, 1.0, 2.0, 2.0], 0.0))
+                .unwrap();
         let high = row(&report, "mean_1.5_5");
         assert_eq!(high.stats.differences, vec![3.0, 1.0, 2.0, 2.0]);
         assert_eq!((high.baseline, high.candidate), (0.0, 2.0));
@@ -432,28 +433,26 @@ mod tests {
         assert!(markdown.contains("Paper: Fig. 6, Ant-Vel at N_epoch 200, a direction without numbers."), "{markdown}");
         // Against MAML both the table's claims and Fig. 6's stand: RMRL-GTS 0.5 higher below
         // v = 1.5 and 0.5 lower from there does not reproduce Fig. 6's.
-        let report =
-            compare(velocity_runs(StrategyName::Uniform, &[0.0; 3], 0.0), velocity_runs(StrategyName::RmrlGts, &[-1.0; 3], 0.5)).unwrap();
+        let report = compare(velocity_runs(Strategy::Uniform, &[0.0; 3], 0.0), velocity_runs(Strategy::RmrlGts, &[-1.0; 3], 0.5)).unwrap();
         assert_eq!(row(&report, "mean_1.5_5").verdict(), Some(Verdict::NotReproduced));
         assert_eq!(row(&report, "mean_0_5").paper.map(|p| p.rmrl_gts), Some(-6.12));
         assert!(report.markdown().contains("Paper: Table 2, N_epoch 1000; Fig. 6, Ant-Vel at N_epoch 200"));
         // Approach I against Approach II: no claim at all.
         let report =
-            compare(velocity_runs(StrategyName::Approach2, &[0.0; 2], 0.0), velocity_runs(StrategyName::Approach1, &[1.0; 2], 0.0))
-                .unwrap();
+            compare(velocity_runs(Strategy::Approach2, &[0.0; 2], 0.0), velocity_runs(Strategy::Approach1, &[1.0; 2], 0.0)).unwrap();
         assert!(report.rows.iter().all(|r| r.verdict().is_none()));
         assert!(report.markdown().contains("The paper makes no claim on this pair."));
     }
 
     #[test]
     fn unpaired_or_mixed_runs_are_refused() {
-        let base = || runs(StrategyName::Uniform, &[0, 1], 0.0);
-        assert!(compare(base(), runs(StrategyName::RmrlGts, &[0, 2], 0.0)).is_err());
-        let mut mixed = runs(StrategyName::RmrlGts, &[0, 1], 0.0);
-        mixed[1].0.strategy = StrategyName::Approach1;
+        let base = || runs(Strategy::Uniform, &[0, 1], 0.0);
+        assert!(compare(base(), runs(Strategy::RmrlGts, &[0, 2], 0.0)).is_err());
+        let mut mixed = runs(Strategy::RmrlGts, &[0, 1], 0.0);
+        mixed[1].0.strategy = Strategy::Approach1;
         assert!(compare(base(), mixed).is_err());
         // A pair without a paper claim gets statistics but no verdict.
-        let report = compare(base(), runs(StrategyName::Approach1, &[0, 1], 1.0)).unwrap();
+        let report = compare(base(), runs(Strategy::Approach1, &[0, 1], 1.0)).unwrap();
         assert_eq!(report.rows[0].verdict(), None);
         assert!(report.markdown().contains("no claim"));
     }

@@ -10,9 +10,11 @@ use crate::experiment::provenance::Stretch;
 use crate::experiment::run_dir::{
     RunFiles, RunLock, differing_fields, load_checkpoint, read_config, read_provenance, sync_csvs, truncate_csvs,
 };
-use crate::train::config::{RunConfig, StrategyName, WeightName};
+use crate::train::config::Label;
+use crate::train::config::RunConfig;
 use crate::train::state::{Checkpoint, EpochRecord, State, TaskRecord, run_epoch};
 use rmrl_gts_core::Space;
+use rmrl_gts_core::{Strategy, WeightMode};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -21,8 +23,8 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Default)]
 pub struct Overrides {
     pub env: Option<EnvKind>,
-    pub strategy: Option<StrategyName>,
-    pub weight_mode: Option<WeightName>,
+    pub strategy: Option<Strategy>,
+    pub weight_mode: Option<WeightMode>,
     pub epochs: Option<u32>,
     pub tasks: Option<u32>,
     pub episodes: Option<usize>,

@@ -5,61 +5,37 @@ use crate::algorithm::maml::Hyper;
 use rmrl_gts_core::{Config, Strategy, WeightMode};
 use serde::{Deserialize, Serialize};
 
-/// The sampling strategy, as the CLI and config files spell it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "snake_case")]
-#[value(rename_all = "snake_case")]
-pub enum StrategyName {
-    /// MAML's uniform task sampling.
-    Uniform,
-    /// Approach I alone: regions of difficulty that expand from the easy tasks (SPEC §4).
-    Approach1,
-    /// Approach II alone: draws weighted by the epoch-weighted scores over the whole box (SPEC §5).
-    Approach2,
-    /// Both: RMRL-GTS, the paper's method.
-    RmrlGts,
+/// The name the paper's figures give a strategy.
+pub trait Label {
+    fn label(self) -> &'static str;
 }
 
-impl StrategyName {
-    /// The name the paper's figures use.
-    pub fn label(self) -> &'static str {
+impl Label for Strategy {
+    fn label(self) -> &'static str {
         match self {
-            StrategyName::Uniform => "MAML (uniform)",
-            StrategyName::Approach1 => "Approach I",
-            StrategyName::Approach2 => "Approach II",
-            StrategyName::RmrlGts => "RMRL-GTS",
+            Strategy::Uniform => "MAML (uniform)",
+            Strategy::Approach1 => "Approach I",
+            Strategy::Approach2 => "Approach II",
+            Strategy::RmrlGts => "RMRL-GTS",
         }
     }
 }
 
-impl From<StrategyName> for Strategy {
-    fn from(s: StrategyName) -> Self {
-        match s {
-            StrategyName::Uniform => Strategy::Uniform,
-            StrategyName::Approach1 => Strategy::Approach1,
-            StrategyName::Approach2 => Strategy::Approach2,
-            StrategyName::RmrlGts => Strategy::RmrlGts,
-        }
+/// Serde of the engine's enums by their names in the core's one table
+/// ([`Named`]): `#[serde(with = "by_name")]`. An unknown name is refused
+/// with the names it may be, as serde's derived enums refuse it.
+pub mod by_name {
+    use rmrl_gts_core::Named;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<T: Named, S: Serializer>(value: &T, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(value.name())
     }
-}
 
-/// The epoch weighting of Approach II's scores.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "snake_case")]
-#[value(rename_all = "snake_case")]
-pub enum WeightName {
-    /// The paper's epoch weights as printed: c_i = i, f = S/n (SPEC §5).
-    Paper,
-    /// An epoch-weighted mean, c_i = i + 1, f = S/C (the ablation; SPEC §5).
-    WeightedMean,
-}
-
-impl From<WeightName> for WeightMode {
-    fn from(w: WeightName) -> Self {
-        match w {
-            WeightName::Paper => WeightMode::Paper,
-            WeightName::WeightedMean => WeightMode::WeightedMean,
-        }
+    pub fn deserialize<'de, T: Named, D: Deserializer<'de>>(deserializer: D) -> Result<T, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        T::from_name(&name).map_err(|_| D::Error::unknown_variant(&name, T::NAMES))
     }
 }
 
@@ -68,8 +44,12 @@ impl From<WeightName> for WeightMode {
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
     pub env: EnvKind,
-    pub strategy: StrategyName,
-    pub weight_mode: WeightName,
+    /// How each epoch's tasks are drawn.
+    #[serde(with = "by_name")]
+    pub strategy: Strategy,
+    /// How a bin's scores are weighted by epoch.
+    #[serde(with = "by_name")]
+    pub weight_mode: WeightMode,
     /// N_epoch: meta-iterations, and the length of Approach I's schedule.
     pub epochs: u32,
     /// N: tasks per epoch.
@@ -92,8 +72,8 @@ impl Default for RunConfig {
     fn default() -> Self {
         RunConfig {
             env: EnvKind::Navigation,
-            strategy: StrategyName::RmrlGts,
-            weight_mode: WeightName::Paper,
+            strategy: Strategy::RmrlGts,
+            weight_mode: WeightMode::Paper,
             epochs: 200,
             tasks: 20,
             episodes: 20,
@@ -163,8 +143,8 @@ impl RunConfig {
     /// The curriculum engine's configuration for this run.
     pub fn engine_config(&self) -> Config {
         Config {
-            strategy: self.strategy.into(),
-            weight_mode: self.weight_mode.into(),
+            strategy: self.strategy,
+            weight_mode: self.weight_mode,
             bin_width: self.bin_width,
             delta: self.delta,
             tasks_per_epoch: self.tasks,

@@ -9,6 +9,7 @@ use crate::experiment::io::{Result, io, read_csv, write_atomic};
 use crate::experiment::plots;
 use crate::experiment::run_dir::RunFiles;
 use crate::experiment::training::training_figures;
+use crate::train::config::Label;
 use crate::train::state::EpochRecord;
 use std::fs;
 use std::path::Path;

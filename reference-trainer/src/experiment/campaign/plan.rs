@@ -3,6 +3,7 @@
 //! expanded to one run folder per arm and seed.
 
 use crate::experiment::io::{Result, io};
+use crate::train::config::Label;
 use crate::train::config::RunConfig;
 use serde::Deserialize;
 use std::fs;
