@@ -3,9 +3,9 @@
 //! plain parameters. Nothing else is here.
 
 use crate::algorithm::env::EnvKind;
+use crate::error::{Result, invalid};
 use crate::experiment::campaign::{self, Action, CampaignRequest, Stages};
 use crate::experiment::evaluation::{self, EvalRequest};
-use crate::experiment::io::Result;
 use crate::experiment::run_dir::RunFiles;
 use crate::experiment::training::{self, Overrides, TrainRequest};
 use crate::experiment::verify;
@@ -289,7 +289,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Verify(args) => {
             let verdict = verify::verify(&args.run, args.epochs)?;
             if verdict.difference.is_some() {
-                return Err(format!("{}: {verdict}", args.run.display()));
+                return Err(invalid!("{}: {verdict}", args.run.display()));
             }
             println!("{}: {verdict}", args.run.display());
         }

@@ -14,6 +14,9 @@
 //!    provenance), metrics, statistics, reports, figures, campaigns.
 //! 5. [`cli`]: the `rmrl-gts` command line, argument parsing only.
 
+/// The one error type of every layer below.
+pub mod error;
+
 pub mod numerics;
 
 pub mod algorithm;

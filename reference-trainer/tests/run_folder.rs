@@ -1,6 +1,7 @@
 //! The experiment layer end to end on a tiny run folder, as the command line
 //! drives it: train, resume, eval, aggregate, and the files and figures each writes.
 
+use rmrl_gts_trainer::error::Error;
 use rmrl_gts_trainer::experiment::evaluation::{EvalRequest, aggregate_runs, eval};
 use rmrl_gts_trainer::experiment::run_dir::RunFiles;
 use rmrl_gts_trainer::experiment::training::{Overrides, TrainRequest, train};
@@ -108,12 +109,14 @@ fn resuming_a_checkpoint_of_an_older_engine_says_so_in_one_line() {
     checkpoint["engine"] = serde_json::Value::String(format!("{}01000000{}", &hex[..16], &hex[24..]));
     std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
     let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err();
+    assert!(matches!(error.root(), Error::Run(_)), "{error:?}");
+    let error = error.to_string();
     assert!(error.contains("snapshot format version 1, this build reads version 2"), "{error}");
     assert!(!error.contains('\n'), "{error}");
     // A snapshot that is not hex (here a non-ASCII character) is an error, not a panic.
     checkpoint["engine"] = serde_json::Value::String(format!("é{}", &hex[2..]));
     std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
-    let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err();
+    let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err().to_string();
     assert!(error.contains("the snapshot is not hex"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -10,6 +10,7 @@
 use crate::algorithm::advantage::batch_advantages;
 use crate::algorithm::policy::{Forward, KlBatch, Linearisation, Objective, Policy, Scratch};
 use crate::algorithm::rollout::Batch;
+use crate::error::{Result, invalid};
 use crate::numerics::linalg::{Float, axpy, dot};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -36,7 +37,7 @@ impl Default for Hyper {
 
 impl Hyper {
     /// Checks every setting; the first one out of its range is named.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         let checks: [(&str, bool, &str); 8] = [
             ("fast_lr", self.fast_lr.is_finite() && self.fast_lr > 0.0, "a finite number > 0"),
             ("gamma", self.gamma > 0.0 && self.gamma <= 1.0, "in (0, 1]"),
@@ -48,7 +49,7 @@ impl Hyper {
             ("ls_ratio", self.ls_ratio > 0.0 && self.ls_ratio < 1.0, "in (0, 1)"),
         ];
         match checks.iter().find(|(_, ok, _)| !ok) {
-            Some((name, _, range)) => Err(format!("hyper.{name} must be {range}")),
+            Some((name, _, range)) => Err(invalid!("hyper.{name} must be {range}")),
             None => Ok(()),
         }
     }

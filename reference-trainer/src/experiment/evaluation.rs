@@ -3,6 +3,7 @@
 //! paired comparison of two strategies.
 
 use crate::algorithm::env::EnvKind;
+use crate::error::{Error, invalid};
 use crate::experiment::io::{Result, io, read_csv, write_atomic, write_csv, write_json};
 use crate::experiment::metrics::{SeedBand, average_over_seeds, navigation_summary, velocity_summary};
 use crate::experiment::plots;
@@ -53,7 +54,7 @@ pub(crate) fn eval_held(_held: &RunLock, request: &EvalRequest) -> Result<Vec<Ev
     let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(request.stride.max(1)).collect();
     let seed = request.seed.unwrap_or(config.seed);
     if request.episodes == Some(0) {
-        return Err("--episodes must be at least 1".into());
+        return Err(invalid!("--episodes must be at least 1"));
     }
     let records = evaluate(config, &state.theta, &tasks, request.episodes.unwrap_or(config.episodes), seed)?;
     write_csv(&files.eval, &records)?;
@@ -102,7 +103,7 @@ pub fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>, allow_u
         let records = read_csv::<EvalRecord>(&files.eval)?;
         // Checked before anything is written: a NaN would leave a half-written aggregate.
         if let Some(row) = records.iter().position(|r| ![r.task_x, r.task_y, r.pre, r.post].iter().all(|x| x.is_finite())) {
-            return Err(format!("{}: row {} holds a value that is not finite", files.eval.display(), row + 1));
+            return Err(Error::Content { path: files.eval.clone(), message: format!("row {} holds a value that is not finite", row + 1) });
         }
         evals.push(records);
     }
@@ -111,7 +112,7 @@ pub fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>, allow_u
         .iter()
         .any(|c| (c.env, c.strategy, c.epochs, c.half_width) != (config.env, config.strategy, config.epochs, config.half_width))
     {
-        return Err("aggregate runs of one benchmark, strategy, N_epoch and training box".into());
+        return Err(invalid!("aggregate runs of one benchmark, strategy, N_epoch and training box"));
     }
     let band = average_over_seeds(&evals)?;
     let mean: Vec<EvalRecord> = band.iter().map(SeedBand::mean).collect();

@@ -8,13 +8,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// What every function of the experiment layer returns; its message names
-/// the file or the run it is about.
-pub type Result<T> = std::result::Result<T, String>;
-
-pub(crate) fn io<E: std::fmt::Display>(what: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("{}: {e}", what.display())
-}
+pub use crate::error::{Result, content, io};
 
 /// Writes a file so that a kill or a full disk at any moment leaves either
 /// the old file or the new one whole: a temporary file in the same folder,
@@ -35,13 +29,13 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 pub(crate) fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
-        w.serialize(r).map_err(io(path))?;
+        w.serialize(r).map_err(content(path))?;
     }
-    write_atomic(path, &w.into_inner().map_err(|e| format!("{}: {e}", path.display()))?)
+    write_atomic(path, &w.into_inner().map_err(content(path))?)
 }
 
 pub(crate) fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
-    csv::Reader::from_path(path).map_err(io(path))?.deserialize().collect::<std::result::Result<_, _>>().map_err(io(path))
+    csv::Reader::from_path(path).map_err(content(path))?.deserialize().collect::<std::result::Result<_, _>>().map_err(content(path))
 }
 
 pub(crate) fn append_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
@@ -49,13 +43,13 @@ pub(crate) fn append_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
     let file = fs::OpenOptions::new().create(true).append(true).open(path).map_err(io(path))?;
     let mut w = csv::WriterBuilder::new().has_headers(fresh).from_writer(file);
     for r in rows {
-        w.serialize(r).map_err(io(path))?;
+        w.serialize(r).map_err(content(path))?;
     }
     w.flush().map_err(io(path))
 }
 
 pub(crate) fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
-    write_atomic(path, serde_json::to_string_pretty(value).map_err(io(path))?.as_bytes())
+    write_atomic(path, serde_json::to_string_pretty(value).map_err(content(path))?.as_bytes())
 }
 
 /// The lines of a CSV file after its header (a file torn mid-row counts its torn row).

@@ -2,6 +2,7 @@
 //! velocity benchmarks' scores against v, and the averages over seeds that
 //! come before every metric.
 
+use crate::error::{Result, invalid};
 use crate::train::eval::EvalRecord;
 use serde::{Deserialize, Serialize};
 
@@ -119,10 +120,10 @@ pub struct SeedBand {
     pub post_max: f64,
 }
 
-pub fn average_over_seeds(runs: &[Vec<EvalRecord>]) -> Result<Vec<SeedBand>, String> {
-    let first = runs.first().ok_or("no runs")?;
+pub fn average_over_seeds(runs: &[Vec<EvalRecord>]) -> Result<Vec<SeedBand>> {
+    let first = runs.first().ok_or_else(|| invalid!("no runs"))?;
     if runs.iter().any(|r| r.len() != first.len() || r.iter().zip(first).any(|(a, b)| (a.task_x, a.task_y) != (b.task_x, b.task_y))) {
-        return Err("the runs were evaluated on different tasks".into());
+        return Err(invalid!("the runs were evaluated on different tasks"));
     }
     let n = runs.len() as f64;
     Ok((0..first.len())
@@ -161,7 +162,7 @@ pub struct CurvePoint {
 /// within each run, the tasks of one difficulty (one velocity, or one ring
 /// max(|x|, |y|) = d of the 2D grid) are averaged; then the runs are averaged,
 /// with their minimum and maximum. Difficulties within 1e-9 are one level.
-pub fn difficulty_curve(runs: &[Vec<EvalRecord>], difficulty: impl Fn(&EvalRecord) -> f64) -> Result<Vec<CurvePoint>, String> {
+pub fn difficulty_curve(runs: &[Vec<EvalRecord>], difficulty: impl Fn(&EvalRecord) -> f64) -> Result<Vec<CurvePoint>> {
     average_over_seeds(runs)?; // the same tasks in every run
     let first = &runs[0];
     let mut levels: Vec<f64> = first.iter().map(&difficulty).collect();

@@ -1,6 +1,7 @@
 //! The figures: learning curves and the 2D heat map of the test grid (paper Fig. 9),
 //! each as PNG and SVG.
 
+use crate::error::{Error, Result};
 use crate::experiment::metrics::{CurvePoint, SeedBand};
 use crate::train::eval::EvalRecord;
 use crate::train::state::{EpochRecord, TaskRecord};
@@ -11,7 +12,12 @@ use rmrl_gts_core::Space;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
-type PlotResult = Result<(), String>;
+/// `Error::Plot` of a formatted message.
+macro_rules! plot {
+    ($($arg:tt)*) => { Error::Plot(format!($($arg)*)) };
+}
+
+type PlotResult = Result<()>;
 
 fn fonts() {
     static ONCE: Once = Once::new();
@@ -21,8 +27,8 @@ fn fonts() {
     });
 }
 
-fn err<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+fn err<E: std::fmt::Display>(e: E) -> Error {
+    Error::Plot(e.to_string())
 }
 
 /// "1 seed", "5 seeds": how a figure names the seeds behind a curve.
@@ -46,22 +52,22 @@ macro_rules! render {
         let stem: &Path = $stem;
         // Every error names the figure file it was drawing or writing.
         let (png, svg) = (figure_file(stem, "png"), figure_file(stem, "svg"));
-        $draw(BitMapBackend::new(&png, $size).into_drawing_area()).map_err(|e| format!("{}: {e}", png.display()))?;
-        $draw(SVGBackend::new(&svg, $size).into_drawing_area()).map_err(|e| format!("{}: {e}", svg.display()))
+        $draw(BitMapBackend::new(&png, $size).into_drawing_area()).map_err(|e| plot!("{}: {e}", png.display()))?;
+        $draw(SVGBackend::new(&svg, $size).into_drawing_area()).map_err(|e| plot!("{}: {e}", svg.display()))
     }};
 }
 
 /// The smallest and largest of some values, which must be finite and at least
 /// one: plotters loops forever on an empty or non-finite axis range.
-fn range(values: impl Iterator<Item = f64>) -> Result<(f64, f64), String> {
+fn range(values: impl Iterator<Item = f64>) -> Result<(f64, f64)> {
     let mut span: Option<(f64, f64)> = None;
     for x in values {
         if !x.is_finite() {
-            return Err(format!("a value to plot is not finite ({x})"));
+            return Err(plot!("a value to plot is not finite ({x})"));
         }
         span = Some(span.map_or((x, x), |(lo, hi)| (lo.min(x), hi.max(x))));
     }
-    span.ok_or_else(|| "no rows to plot".to_string())
+    span.ok_or_else(|| Error::Plot("no rows to plot".into()))
 }
 
 /// Post-adaptation score over the 2D test grid, training box outlined (Fig. 9).

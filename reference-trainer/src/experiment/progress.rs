@@ -1,6 +1,7 @@
 //! The progress of a training job in epochs: a bar on a terminal, a line per
 //! checkpoint in a log.
 
+use crate::error::{Error, Result};
 use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 use std::borrow::Cow;
 use std::time::Duration;
@@ -31,9 +32,9 @@ fn clock(d: Duration) -> String {
 
 impl EpochBar {
     /// A bar at `done` of `total` epochs; `what` names them ("epochs of the campaign").
-    pub(crate) fn new(total: u64, done: u64, what: &str) -> Result<Self, String> {
+    pub(crate) fn new(total: u64, done: u64, what: &str) -> Result<Self> {
         let template = format!("{{prefix}} {{bar:30}} {{pos}}/{{len}} {what}  {{msg}}  [{{elapsed_precise}} < {{eta_measured}}]");
-        let style = ProgressStyle::with_template(&template).map_err(|e| e.to_string())?.with_key(
+        let style = ProgressStyle::with_template(&template).map_err(|e| Error::Invalid(e.to_string()))?.with_key(
             "eta_measured",
             move |state: &ProgressState, out: &mut dyn std::fmt::Write| {
                 let _ = match eta(state.elapsed(), done, state.pos(), state.len().unwrap_or(0)) {

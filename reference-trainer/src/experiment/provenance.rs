@@ -3,6 +3,7 @@
 //! any of it (see `simd`), so that a reader can check that claim run by run
 //! and `verify` has something to name when a replay differs.
 
+use crate::error::{Result, invalid};
 use crate::numerics::simd::{SimdPath, cpu_model};
 use serde::{Deserialize, Serialize};
 
@@ -76,11 +77,11 @@ impl Provenance {
     }
 
     /// Every stretch follows the one before it, from epoch 0.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         let mut next = 0;
         for s in &self.stretches {
             if s.from_epoch != next || s.to_epoch < s.from_epoch {
-                return Err(format!("stretch {}..{} does not follow epoch {next}", s.from_epoch, s.to_epoch));
+                return Err(invalid!("stretch {}..{} does not follow epoch {next}", s.from_epoch, s.to_epoch));
             }
             next = s.to_epoch;
         }
@@ -114,7 +115,7 @@ mod tests {
         assert_eq!(next.paths(), ["avx512", "avx2"]);
         assert_eq!(next.end(), 30);
         let gap = Provenance { stretches: vec![stretch(0, 10, "avx512"), stretch(12, 20, "avx512")] };
-        assert!(gap.validate().unwrap_err().contains("12..20"));
+        assert!(gap.validate().unwrap_err().to_string().contains("12..20"));
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! the verdict on the paper's claim.
 
 use crate::algorithm::env::EnvKind;
+use crate::error::{Result, invalid};
 use crate::experiment::metrics::{SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
 use crate::experiment::plots::seeds;
 use crate::experiment::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
@@ -159,12 +160,12 @@ pub struct Row {
 }
 
 impl Serialize for Row {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
         /// `Paired` as a row gives it: the direction-bound fields only where claimed.
         struct Stats<'a>(&'a Paired, bool);
         impl Serialize for Stats<'_> {
-            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
                 let Stats(p, claimed) = *self;
                 let mut out = serializer.serialize_struct("Paired", if claimed { 8 } else { 4 })?;
                 out.serialize_field("differences", &p.differences)?;
@@ -220,25 +221,25 @@ pub struct Report {
 pub type Runs = Vec<(RunConfig, Vec<EvalRecord>)>;
 
 /// Pairs `baseline` and `candidate` by seed and compares every metric.
-pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report, String> {
+pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report> {
     for runs in [&mut baseline, &mut candidate] {
         runs.sort_by_key(|(c, _)| c.seed);
     }
-    let first = &baseline.first().ok_or("no baseline run")?.0;
+    let first = &baseline.first().ok_or_else(|| invalid!("no baseline run"))?.0;
     let same_setting = |c: &RunConfig| (c.env, c.epochs, c.half_width) == (first.env, first.epochs, first.half_width);
     if !baseline.iter().chain(&candidate).all(|(c, _)| same_setting(c)) {
-        return Err("compare runs of one benchmark, N_epoch and training box".into());
+        return Err(invalid!("compare runs of one benchmark, N_epoch and training box"));
     }
     let strategy = |runs: &Runs, side: &str| {
-        let s = runs.first().ok_or(format!("no {side} run"))?.0.strategy;
-        if runs.iter().all(|(c, _)| c.strategy == s) { Ok(s) } else { Err(format!("the {side} runs mix strategies")) }
+        let s = runs.first().ok_or_else(|| invalid!("no {side} run"))?.0.strategy;
+        if runs.iter().all(|(c, _)| c.strategy == s) { Ok(s) } else { Err(invalid!("the {side} runs mix strategies")) }
     };
     let (baseline_strategy, candidate_strategy) = (strategy(&baseline, "baseline")?, strategy(&candidate, "candidate")?);
     let seeds: Vec<u64> = baseline.iter().map(|(c, _)| c.seed).collect();
     if candidate.iter().map(|(c, _)| c.seed).ne(seeds.iter().copied()) || seeds.windows(2).any(|w| w[0] == w[1]) {
-        return Err("baseline and candidate must have the same distinct seeds, one run each".into());
+        return Err(invalid!("baseline and candidate must have the same distinct seeds, one run each"));
     }
-    let averaged = |runs: &Runs| -> Result<Vec<f64>, String> {
+    let averaged = |runs: &Runs| -> Result<Vec<f64>> {
         let evals: Vec<Vec<EvalRecord>> = runs.iter().map(|(_, r)| r.clone()).collect();
         let mean: Vec<EvalRecord> = average_over_seeds(&evals)?.iter().map(SeedBand::mean).collect();
         Ok(metrics(first, &mean))

@@ -2,7 +2,8 @@
 //! provenance read back and checked, and its CSVs made durable and cut back
 //! to a checkpoint.
 
-use crate::experiment::io::{Result, io};
+use crate::error::run_state;
+use crate::experiment::io::{Result, content, io};
 use crate::experiment::provenance::Provenance;
 use crate::train::config::RunConfig;
 use crate::train::state::{Checkpoint, CsvLengths};
@@ -45,20 +46,20 @@ impl RunFiles {
 }
 
 pub(crate) fn read_config(path: &Path) -> Result<RunConfig> {
-    RunConfig::from_toml(&fs::read_to_string(path).map_err(io(path))?).map_err(io(path))
+    RunConfig::from_toml(&fs::read_to_string(path).map_err(io(path))?).map_err(|e| e.context(path.display()))
 }
 
 /// A run's checkpoint, its config and θ checked; `eval` and the reports need
 /// only those, so they read a checkpoint of any engine version.
 pub(crate) fn load_checkpoint(files: &RunFiles) -> Result<Checkpoint> {
     let checkpoint = parse_checkpoint(files)?;
-    checkpoint.validate().map_err(|e| format!("{}: {e}", files.checkpoint.display()))?;
+    checkpoint.validate().map_err(|e| e.context(files.checkpoint.display()))?;
     Ok(checkpoint)
 }
 
 pub(crate) fn parse_checkpoint(files: &RunFiles) -> Result<Checkpoint> {
     let text = fs::read_to_string(&files.checkpoint).map_err(io(&files.checkpoint))?;
-    serde_json::from_str(&text).map_err(io(&files.checkpoint))
+    serde_json::from_str(&text).map_err(content(&files.checkpoint))
 }
 
 /// A run's provenance.json (none yet: no stretches).
@@ -67,8 +68,8 @@ pub(crate) fn read_provenance(files: &RunFiles) -> Result<Provenance> {
         return Ok(Provenance::default());
     }
     let text = fs::read_to_string(&files.provenance).map_err(io(&files.provenance))?;
-    let p: Provenance = serde_json::from_str(&text).map_err(io(&files.provenance))?;
-    p.validate().map_err(io(&files.provenance))?;
+    let p: Provenance = serde_json::from_str(&text).map_err(content(&files.provenance))?;
+    p.validate().map_err(|e| e.context(files.provenance.display()))?;
     Ok(p)
 }
 
@@ -92,7 +93,7 @@ impl RunLock {
                 remove_stale_temporaries(dir);
                 Ok(RunLock { _folder: folder })
             }
-            Err(fs::TryLockError::WouldBlock) => Err(format!(
+            Err(fs::TryLockError::WouldBlock) => Err(run_state!(
                 "{}: another rmrl-gts process is writing this run (train, eval, plot or campaign): let it end or stop it first",
                 dir.display()
             )),
@@ -137,7 +138,7 @@ pub(crate) fn sync_csvs(files: &RunFiles) -> Result<CsvLengths> {
 /// history stays as it was written.
 pub(crate) fn truncate_csvs(files: &RunFiles, lengths: CsvLengths) -> Result<()> {
     let timings = lengths.timings.ok_or_else(|| {
-        format!(
+        run_state!(
             "{}: written before timings left epochs.csv: run `python3 scripts/migrate-run.py {}` once, then resume",
             files.checkpoint.display(),
             files.checkpoint.parent().map_or(Path::new("."), |p| p).display()
@@ -147,7 +148,7 @@ pub(crate) fn truncate_csvs(files: &RunFiles, lengths: CsvLengths) -> Result<()>
         let file = fs::OpenOptions::new().write(true).open(path).map_err(io(path))?;
         let found = file.metadata().map_err(io(path))?.len();
         if found < recorded {
-            return Err(format!(
+            return Err(run_state!(
                 "{}: {found} bytes, but its checkpoint records {recorded}: rows of checkpointed epochs are lost",
                 path.display()
             ));
@@ -161,7 +162,7 @@ pub(crate) fn truncate_csvs(files: &RunFiles, lengths: CsvLengths) -> Result<()>
 /// A run that has trained every epoch of its schedule, or why not.
 pub(crate) fn finished(files: &RunFiles, checkpoint: &Checkpoint) -> Result<()> {
     if checkpoint.epoch < checkpoint.config.epochs {
-        return Err(format!(
+        return Err(run_state!(
             "{}: trained {} of {} epochs: finish it (train --resume) or pass --allow-unfinished to use its current policy",
             files.checkpoint.parent().unwrap_or(Path::new(".")).display(),
             checkpoint.epoch,

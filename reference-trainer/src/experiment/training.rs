@@ -3,7 +3,8 @@
 //! checkpoint; checkpoints, provenance and the training figures as it goes.
 
 use crate::algorithm::env::EnvKind;
-use crate::experiment::io::{Result, append_csv, data_rows, io, read_csv, write_atomic, write_json};
+use crate::error::{engine, invalid, run_state};
+use crate::experiment::io::{Result, append_csv, content, data_rows, io, read_csv, write_atomic, write_json};
 use crate::experiment::plots;
 use crate::experiment::progress::EpochBar;
 use crate::experiment::provenance::Stretch;
@@ -81,7 +82,7 @@ fn check_resume_options(request: &TrainRequest, run: &RunConfig) -> Result<()> {
     if &asked == run {
         return Ok(());
     }
-    Err(format!("--resume keeps the run's configuration, and these differ from it: {}", differing_fields(&asked, run)))
+    Err(invalid!("--resume keeps the run's configuration, and these differ from it: {}", differing_fields(&asked, run)))
 }
 
 /// Trains; returns the final state.
@@ -104,21 +105,21 @@ pub(crate) fn open_run(request: &TrainRequest) -> Result<(RunLock, State)> {
     let state = load_checkpoint(&files)?;
     let on_disk = read_config(&files.config)?;
     if on_disk != state.config {
-        return Err(format!("config.toml differs from the checkpoint's config in: {}", differing_fields(&on_disk, &state.config)));
+        return Err(run_state!("config.toml differs from the checkpoint's config in: {}", differing_fields(&on_disk, &state.config)));
     }
     check_resume_options(request, &state.config)?;
     // Rows written after the checkpoint go: those epochs are re-run identically.
     let lengths = state
         .csv_lengths
-        .ok_or_else(|| format!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
+        .ok_or_else(|| run_state!("{}: written by an older trainer (no CSV lengths): train the run afresh", files.checkpoint.display()))?;
     let (epoch, tasks) = (u64::from(state.epoch), u64::from(state.config.tasks));
-    let state = State::resume(state).map_err(|e| format!("{}: {e}", files.checkpoint.display()))?;
+    let state = State::resume(state).map_err(|e| e.context(files.checkpoint.display()))?;
     truncate_csvs(&files, lengths)?;
     // The CSVs up to the recorded lengths must hold exactly the checkpoint's epochs.
     for (path, expected) in [(&files.epochs, epoch), (&files.timings, epoch), (&files.training, epoch * tasks)] {
         let found = data_rows(path)?;
         if found != expected {
-            return Err(format!(
+            return Err(run_state!(
                 "{}: {found} rows up to the length the checkpoint records, but its epoch {epoch} needs {expected}: the checkpoint does not belong to these files",
                 path.display()
             ));
@@ -135,9 +136,9 @@ pub(crate) fn new_run(out: &Path, config: RunConfig) -> Result<(RunLock, State)>
     let lock = RunLock::take(out)?;
     // Checked under the lock, so that no other process can start this run meanwhile.
     if files.checkpoint.exists() {
-        return Err(format!("{} holds a run: pass --resume or choose another --out", out.display()));
+        return Err(run_state!("{} holds a run: pass --resume or choose another --out", out.display()));
     }
-    write_atomic(&files.config, toml::to_string_pretty(&config).map_err(io(&files.config))?.as_bytes())?;
+    write_atomic(&files.config, toml::to_string_pretty(&config).map_err(content(&files.config))?.as_bytes())?;
     for f in [&files.training, &files.epochs, &files.timings, &files.provenance] {
         let _ = fs::remove_file(f);
     }
@@ -182,7 +183,7 @@ pub(crate) fn train_from(_held: &RunLock, out: &Path, stop_after: Option<u32>, m
 pub fn training_figures(files: &RunFiles, config: &RunConfig) -> Result<()> {
     let title = format!("{}, {}, seed {}", config.env.label(), config.strategy.label(), config.seed);
     plots::learning_curve(&read_csv::<EpochRecord>(&files.epochs)?, &title, &files.curve)?;
-    let space = Space::of(&config.engine_config()).map_err(|e| format!("engine config: {e}"))?;
+    let space = Space::of(&config.engine_config()).map_err(engine("engine config"))?;
     let samples = read_csv::<TaskRecord>(&files.training)?;
     plots::training_samples(&samples, &space, &format!("Training tasks: {title}"), &files.samples)
 }

@@ -6,6 +6,7 @@
 //! replays on whatever machine checks it; where it does not, the report names
 //! the first differing file, row and column.
 
+use crate::error::{Error, invalid};
 use crate::experiment::io::{Result, io};
 use crate::experiment::run_dir::{RunFiles, load_checkpoint, read_config, read_provenance};
 use crate::numerics::simd::SimdPath;
@@ -66,9 +67,9 @@ impl fmt::Display for Verdict {
 fn csv_text<T: Serialize>(rows: &[T]) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
-        w.serialize(r).map_err(|e| e.to_string())?;
+        w.serialize(r).map_err(|e| Error::Invalid(e.to_string()))?;
     }
-    String::from_utf8(w.into_inner().map_err(|e| e.to_string())?).map_err(|e| e.to_string())
+    String::from_utf8(w.into_inner().map_err(|e| Error::Invalid(e.to_string()))?).map_err(|e| Error::Invalid(e.to_string()))
 }
 
 /// The first line where `recomputed` differs from the start of `recorded`, as a Difference.
@@ -106,7 +107,7 @@ pub fn verify(dir: &Path, epochs: Option<u32>) -> Result<Verdict> {
     let recorded_epochs = epochs_csv.lines().count().saturating_sub(1) as u32;
     let wanted = epochs.unwrap_or(recorded_epochs).min(recorded_epochs);
     if wanted == 0 {
-        return Err(format!("{}: no recorded epoch to verify", files.epochs.display()));
+        return Err(invalid!("{}: no recorded epoch to verify", files.epochs.display()));
     }
     let recorded_paths = read_provenance(&files)?.paths().iter().map(|s| s.to_string()).collect();
     let mut state = State::new(config)?;

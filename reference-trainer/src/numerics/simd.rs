@@ -29,6 +29,7 @@
 //! matrixmultiply's and glibc's non-FMA code and says so at start
 //! ([`SimdPath::bits_warning`]).
 
+use crate::error::{Error, Result, invalid};
 use std::sync::OnceLock;
 
 /// The environment variable that forces a path (one the CPU has).
@@ -59,10 +60,10 @@ impl SimdPath {
     }
 
     /// The path of `name` (`baseline`, `avx2`, `avx512`).
-    pub fn parse(name: &str) -> Result<SimdPath, String> {
+    pub fn parse(name: &str) -> Result<SimdPath> {
         NAMES.iter().find(|(_, n)| *n == name).map(|(p, _)| *p).ok_or_else(|| {
             let names: Vec<&str> = NAMES.iter().map(|(_, n)| *n).collect();
-            format!("{ENV_VAR}={name:?}: not a path; one of {}", names.join(", "))
+            invalid!("{ENV_VAR}={name:?}: not a path; one of {}", names.join(", "))
         })
     }
 
@@ -85,14 +86,18 @@ impl SimdPath {
     }
 
     /// The path `RMRL_GTS_SIMD` asks for (it must be one this CPU has), else the widest.
-    pub fn from_env() -> Result<SimdPath, String> {
+    pub fn from_env() -> Result<SimdPath> {
         match std::env::var(ENV_VAR) {
             Err(std::env::VarError::NotPresent) => Ok(SimdPath::best()),
-            Err(e) => Err(format!("{ENV_VAR}: {e}")),
+            Err(e) => Err(invalid!("{ENV_VAR}: {e}")),
             Ok(name) if name.is_empty() => Ok(SimdPath::best()),
             Ok(name) => {
                 let path = SimdPath::parse(&name)?;
-                if path.supported() { Ok(path) } else { Err(format!("{ENV_VAR}={name}: this CPU cannot run that path")) }
+                if path.supported() {
+                    Ok(path)
+                } else {
+                    Err(Error::Unavailable(format!("{ENV_VAR}={name}: this CPU cannot run that path")))
+                }
             }
         }
     }
@@ -105,7 +110,7 @@ impl SimdPath {
     }
 
     /// Chooses the process's path from the environment, or says why it cannot.
-    pub fn init() -> Result<SimdPath, String> {
+    pub fn init() -> Result<SimdPath> {
         let path = SimdPath::from_env()?;
         Ok(*ACTIVE.get_or_init(|| path))
     }
@@ -154,10 +159,10 @@ mod tests {
     #[test]
     fn names_round_trip_and_unknown_names_say_which_exist() {
         for p in SimdPath::ALL {
-            assert_eq!(SimdPath::parse(p.name()), Ok(p));
+            assert_eq!(SimdPath::parse(p.name()).ok(), Some(p));
         }
         let e = SimdPath::parse("sse4").unwrap_err();
-        assert!(e.contains("baseline, avx2, avx512"), "{e}");
+        assert!(e.to_string().contains("baseline, avx2, avx512"), "{e}");
     }
 
     #[test]

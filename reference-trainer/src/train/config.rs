@@ -2,6 +2,7 @@
 
 use crate::algorithm::env::EnvKind;
 use crate::algorithm::maml::Hyper;
+use crate::error::{Error, Result, engine, invalid};
 use rmrl_gts_core::{Config, Strategy, WeightMode};
 use serde::{Deserialize, Serialize};
 
@@ -22,7 +23,7 @@ impl Label for Strategy {
 }
 
 /// Serde of the engine's enums by their names in the core's one table
-/// ([`Named`]): `#[serde(with = "by_name")]`. An unknown name is refused
+/// ([`Named`](rmrl_gts_core::Named)): `#[serde(with = "by_name")]`. An unknown name is refused
 /// with the names it may be, as serde's derived enums refuse it.
 pub mod by_name {
     use rmrl_gts_core::Named;
@@ -101,13 +102,13 @@ impl RunConfig {
     }
 
     /// Parses a TOML config; fields it leaves out take `for_env` of its `env`.
-    pub fn from_toml(text: &str) -> Result<Self, String> {
-        let file: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let file: toml::Table = toml::from_str(text).map_err(|e| Error::Invalid(e.to_string()))?;
         let env: EnvKind = match file.get("env") {
-            Some(v) => v.clone().try_into().map_err(|e: toml::de::Error| e.to_string())?,
+            Some(v) => v.clone().try_into().map_err(|e: toml::de::Error| Error::Invalid(e.to_string()))?,
             None => EnvKind::Navigation,
         };
-        let mut merged = toml::Table::try_from(RunConfig::for_env(env)).map_err(|e| e.to_string())?;
+        let mut merged = toml::Table::try_from(RunConfig::for_env(env)).map_err(|e| Error::Invalid(e.to_string()))?;
         for (key, value) in file {
             match (merged.get_mut(&key), value) {
                 (Some(toml::Value::Table(base)), toml::Value::Table(over)) => base.extend(over),
@@ -116,12 +117,12 @@ impl RunConfig {
                 }
             }
         }
-        merged.try_into().map_err(|e: toml::de::Error| e.to_string())
+        merged.try_into().map_err(|e: toml::de::Error| Error::Invalid(e.to_string()))
     }
 
     /// Checks every field, the engine's config and the hyperparameters
     /// included; the first failure is named in one line.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         let counts: [(&str, bool); 6] = [
             ("epochs", self.epochs >= 1),
             ("tasks", self.tasks >= 1),
@@ -131,12 +132,12 @@ impl RunConfig {
             ("every hidden layer's width", self.hidden.iter().all(|&h| h >= 1)),
         ];
         if let Some((name, _)) = counts.iter().find(|(_, ok)| !ok) {
-            return Err(format!("{name} must be at least 1"));
+            return Err(invalid!("{name} must be at least 1"));
         }
         if !(self.half_width.is_finite() && self.half_width > 0.0) {
-            return Err("half_width must be a finite number > 0".into());
+            return Err(invalid!("half_width must be a finite number > 0"));
         }
-        self.engine_config().validate().map_err(|e| format!("engine config: {e}"))?;
+        self.engine_config().validate().map_err(engine("engine config"))?;
         self.hyper.validate()
     }
 

@@ -3,6 +3,7 @@
 
 use crate::algorithm::maml::Inner;
 use crate::algorithm::rollout::sample;
+use crate::error::Result;
 use crate::numerics::linalg::Real;
 use crate::numerics::seeds::{Phase, stream};
 use crate::train::config::RunConfig;
@@ -23,7 +24,7 @@ pub struct EvalRecord {
 }
 
 /// Evaluates θ on `tasks`, `episodes` episodes per phase; `seed` picks the streams.
-pub fn evaluate(config: &RunConfig, theta: &[Real], tasks: &[Point], episodes: usize, seed: u64) -> Result<Vec<EvalRecord>, String> {
+pub fn evaluate(config: &RunConfig, theta: &[Real], tasks: &[Point], episodes: usize, seed: u64) -> Result<Vec<EvalRecord>> {
     config.env.check_available()?;
     let policy = policy_for(config);
     let records = tasks

@@ -5,6 +5,7 @@
 use crate::algorithm::maml::{Inner, StepReport, TaskStep, trpo_step};
 use crate::algorithm::policy::Policy;
 use crate::algorithm::rollout::sample;
+use crate::error::{Result, engine, invalid, run_state};
 use crate::numerics::linalg::Real;
 use crate::numerics::seeds::{Phase, stream};
 use crate::train::config::RunConfig;
@@ -114,52 +115,52 @@ pub fn policy_for(config: &RunConfig) -> Policy {
 impl Checkpoint {
     /// The config is valid, the epoch within its schedule, and θ has exactly the
     /// policy's parameter count.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         self.config.validate()?;
         if self.epoch > self.config.epochs {
-            return Err(format!("epoch {} is past the run's {} epochs", self.epoch, self.config.epochs));
+            return Err(invalid!("epoch {} is past the run's {} epochs", self.epoch, self.config.epochs));
         }
         let expected = policy_for(&self.config).param_count();
         if self.theta.len() != expected {
-            return Err(format!("theta has {} values, the config's policy {expected}", self.theta.len()));
+            return Err(invalid!("theta has {} values, the config's policy {expected}", self.theta.len()));
         }
         Ok(())
     }
 }
 
 impl State {
-    pub fn new(config: RunConfig) -> Result<State, String> {
+    pub fn new(config: RunConfig) -> Result<State> {
         config.validate()?;
         config.env.check_available()?;
-        let engine = Box::new(Engine::new(config.engine_config()).map_err(|e| format!("engine: {e}"))?);
+        let engine = Box::new(Engine::new(config.engine_config()).map_err(engine("engine"))?);
         let theta = policy_for(&config).init(&mut stream(config.seed, 0, 0, Phase::Init));
         Ok(State { config, epoch: 0, theta, engine })
     }
 
     /// Continues from a checkpoint: its engine is restored from the snapshot.
-    pub fn resume(checkpoint: Checkpoint) -> Result<State, String> {
+    pub fn resume(checkpoint: Checkpoint) -> Result<State> {
         checkpoint.validate()?;
         let text = &checkpoint.engine;
         let bytes = (0..text.len() / 2)
             .map(|i| text.get(2 * i..2 * i + 2).and_then(|pair| u8::from_str_radix(pair, 16).ok()))
             .collect::<Option<Vec<u8>>>()
             .filter(|_| text.len().is_multiple_of(2))
-            .ok_or("checkpoint engine: the snapshot is not hex")?;
+            .ok_or_else(|| invalid!("checkpoint engine: the snapshot is not hex"))?;
         let engine = Box::new(Engine::restore(&bytes).map_err(|e| match e {
             rmrl_gts_core::Error::SnapshotVersion => {
                 let found = bytes.get(8..12).map_or(0, |v| u32::from_le_bytes([v[0], v[1], v[2], v[3]]));
-                format!(
+                run_state!(
                     "checkpoint engine: snapshot format version {found}, this build reads version {SNAPSHOT_VERSION} \
                      (the engine's draws changed): the run cannot be resumed, train it afresh"
                 )
             }
-            e => format!("checkpoint engine: {e}"),
+            e => engine("checkpoint engine")(e),
         })?);
         if *engine.config() != checkpoint.config.engine_config() {
-            return Err("checkpoint engine: its configuration is not the run's (config.toml)".into());
+            return Err(invalid!("checkpoint engine: its configuration is not the run's (config.toml)"));
         }
         if engine.epoch() != checkpoint.epoch || engine.awaiting_record() {
-            return Err(format!(
+            return Err(invalid!(
                 "epoch {}, but its engine snapshot is at epoch {}{}: the two do not belong together",
                 checkpoint.epoch,
                 engine.epoch(),
@@ -171,9 +172,9 @@ impl State {
     }
 
     /// The checkpoint of this state; a snapshot the engine cannot write is an error.
-    pub fn checkpoint(&self) -> Result<Checkpoint, String> {
+    pub fn checkpoint(&self) -> Result<Checkpoint> {
         let mut bytes = vec![0u8; self.engine.snapshot_len()];
-        let n = self.engine.save(&mut bytes).map_err(|e| format!("engine snapshot: {e}"))?;
+        let n = self.engine.save(&mut bytes).map_err(engine("engine snapshot"))?;
         let engine = bytes[..n].iter().map(|b| format!("{b:02x}")).collect();
         Ok(Checkpoint { config: self.config.clone(), epoch: self.epoch, theta: self.theta.clone(), engine, csv_lengths: None })
     }
@@ -223,11 +224,11 @@ fn task_step(
 }
 
 /// Runs one epoch: engine tasks → adaptation → engine record → TRPO step.
-pub fn run_epoch(state: &mut State) -> Result<EpochOutput, String> {
+pub fn run_epoch(state: &mut State) -> Result<EpochOutput> {
     let config = state.config.clone();
     let policy = policy_for(&config);
     let epoch = state.epoch;
-    let tasks: Vec<Point> = state.engine.next_tasks(epoch).map_err(|e| format!("next_tasks({epoch}): {e}"))?.to_vec();
+    let tasks: Vec<Point> = state.engine.next_tasks(epoch).map_err(engine(format_args!("next_tasks({epoch})")))?.to_vec();
     let clock = Instant::now();
     let results: Vec<_> =
         tasks.par_iter().enumerate().map(|(i, &task)| task_step(&config, &policy, &state.theta, epoch, i, task)).collect();
@@ -242,7 +243,7 @@ pub fn run_epoch(state: &mut State) -> Result<EpochOutput, String> {
         inner += t.inner;
     }
     let scores: Vec<f64> = records.iter().map(|r| r.post).collect();
-    state.engine.record(epoch, &tasks, &scores).map_err(|e| format!("record({epoch}): {e}"))?;
+    state.engine.record(epoch, &tasks, &scores).map_err(engine(format_args!("record({epoch})")))?;
     let report: StepReport = trpo_step(&policy, &mut state.theta, &mut steps, &config.hyper);
     state.epoch += 1;
     let mean = |f: fn(&TaskRecord) -> f64| records.iter().map(f).sum::<f64>() / records.len() as f64;

@@ -4,6 +4,7 @@ pub mod navigation;
 #[cfg(feature = "mujoco")]
 pub mod velocity;
 
+use crate::error::{Error, Result};
 use rmrl_gts_core::{Config, Pcg32, Point};
 
 /// One environment instance bound to a task.
@@ -57,13 +58,16 @@ impl EnvKind {
     }
 
     /// Whether this build can make the environment, and why not.
-    pub fn check_available(self) -> Result<(), String> {
+    pub fn check_available(self) -> Result<()> {
         #[cfg(feature = "mujoco")]
         if let Some(robot) = self.robot() {
             return robot.model().map(drop);
         }
         if self.is_mujoco() && !cfg!(feature = "mujoco") {
-            return Err(format!("{} needs MuJoCo: build with `--features mujoco` after scripts/setup-mujoco.sh", self.label()));
+            return Err(Error::Unavailable(format!(
+                "{} needs MuJoCo: build with `--features mujoco` after scripts/setup-mujoco.sh",
+                self.label()
+            )));
         }
         Ok(())
     }

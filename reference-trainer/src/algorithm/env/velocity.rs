@@ -10,6 +10,7 @@
 //! observations are never stale; HalfCheetah reads no contact force and skips it.
 
 use super::{Env, EnvKind};
+use crate::error::{Error, Result, invalid};
 use crate::numerics::seeds::standard_normal;
 use mujoco_rs::prelude::*;
 use rmrl_gts_core::Pcg32;
@@ -58,9 +59,10 @@ impl Robot {
     }
 
     /// The shared model, loaded once per process.
-    pub fn model(self) -> Result<Arc<MjModel>, String> {
-        static CHEETAH: OnceLock<Result<Arc<MjModel>, String>> = OnceLock::new();
-        static ANT: OnceLock<Result<Arc<MjModel>, String>> = OnceLock::new();
+    pub fn model(self) -> Result<Arc<MjModel>> {
+        // Kept as text: the error of a failed load is given to every caller.
+        static CHEETAH: OnceLock<std::result::Result<Arc<MjModel>, String>> = OnceLock::new();
+        static ANT: OnceLock<std::result::Result<Arc<MjModel>, String>> = OnceLock::new();
         let cell = match self {
             Robot::HalfCheetah => &CHEETAH,
             Robot::Ant => &ANT,
@@ -71,6 +73,7 @@ impl Robot {
             MjModel::from_xml(&path).map(Arc::new).map_err(|e| format!("{}: {e} (run scripts/setup-mujoco.sh)", path.display()))
         })
         .clone()
+        .map_err(Error::Unavailable)
     }
 }
 
@@ -106,9 +109,9 @@ pub struct Velocity {
 }
 
 impl Velocity {
-    pub fn new(robot: Robot, target: f64) -> Result<Self, String> {
+    pub fn new(robot: Robot, target: f64) -> Result<Self> {
         let model = robot.model()?;
-        let torso = model.name_to_id(MjtObjBase::mjOBJ_BODY, "torso").ok_or("model has no torso body")?;
+        let torso = model.name_to_id(MjtObjBase::mjOBJ_BODY, "torso").ok_or_else(|| invalid!("model has no torso body"))?;
         let dt = model.opt().timestep * FRAME_SKIP as f64;
         Ok(Velocity { robot, target, data: MjData::new(model), torso, dt })
     }

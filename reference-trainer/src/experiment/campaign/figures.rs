@@ -5,6 +5,7 @@
 use super::plan::{Figure, Plan, PlannedRun};
 use super::table::Evaluated;
 use super::{Progress, progress};
+use crate::error::invalid;
 use crate::experiment::io::{Result, io, read_csv, write_atomic};
 use crate::experiment::plots;
 use crate::experiment::run_dir::RunFiles;
@@ -131,7 +132,7 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
                     let point = curve
                         .iter()
                         .find(|p| (p.difficulty - d).abs() <= 1e-9)
-                        .ok_or_else(|| format!("figure {name}: no test task has difficulty {d}"))?;
+                        .ok_or_else(|| invalid!("figure {name}: no test task has difficulty {d}"))?;
                     let strategy = config.strategy.label();
                     let line = match series.iter_mut().find(|s| s.strategy == strategy && s.task == d) {
                         Some(line) => line,

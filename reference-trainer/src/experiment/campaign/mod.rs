@@ -17,6 +17,7 @@ pub mod plan;
 pub mod status;
 pub mod table;
 
+use crate::error::{Error, invalid, run_state};
 use crate::experiment::evaluation::{EvalRequest, eval_held};
 use crate::experiment::io::{Result, io, write_atomic};
 use crate::experiment::progress::EpochBar;
@@ -89,7 +90,7 @@ pub(crate) fn progress(run: &PlannedRun, plan: &Plan) -> Result<Progress> {
     }
     let checkpoint = load_checkpoint(&files)?;
     if checkpoint.config != run.config {
-        return Err(format!(
+        return Err(run_state!(
             "{} holds a run of another configuration than the plan's arm {}: move it away or fix the plan",
             run.dir.display(),
             plan.arms[run.arm].name
@@ -140,12 +141,12 @@ pub fn run(request: &CampaignRequest) -> Result<()> {
                     },
                 })
                 .collect();
-            println!("{}", serde_json::to_string_pretty(&listed).map_err(|e| e.to_string())?);
+            println!("{}", serde_json::to_string_pretty(&listed).map_err(|e| Error::Invalid(e.to_string()))?);
             return Ok(());
         }
         Action::Run(name) => {
             let index =
-                runs.iter().position(|r| r.name(&plan) == *name).ok_or_else(|| format!("the plan has no run {name:?} (ARM/seedK)"))?;
+                runs.iter().position(|r| r.name(&plan) == *name).ok_or_else(|| invalid!("the plan has no run {name:?} (ARM/seedK)"))?;
             train_and_evaluate(&plan, &[&runs[index]], &found[index..=index])?;
             println!("run {name} trained and evaluated in {}", runs[index].dir.display());
             return Ok(());

@@ -2,6 +2,7 @@
 //! arms and seeds, the comparisons and figures; checked whole when read, and
 //! expanded to one run folder per arm and seed.
 
+use crate::error::{Error, invalid};
 use crate::experiment::io::{Result, io};
 use crate::train::config::Label;
 use crate::train::config::RunConfig;
@@ -125,58 +126,58 @@ fn merged(base: &toml::Table, over: &toml::Table) -> toml::Table {
 impl Plan {
     pub fn read(path: &Path) -> Result<Plan> {
         let text = fs::read_to_string(path).map_err(io(path))?;
-        Plan::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+        Plan::parse(&text).map_err(|e| e.context(path.display()))
     }
 
     /// Parses and checks a plan: every arm's config valid at every seed, one
     /// benchmark, names that are folders, references to arms that exist.
-    pub fn parse(text: &str) -> std::result::Result<Plan, String> {
-        let plan: Plan = toml::from_str(text).map_err(|e| e.to_string())?;
+    pub fn parse(text: &str) -> Result<Plan> {
+        let plan: Plan = toml::from_str(text).map_err(|e| Error::Invalid(e.to_string()))?;
         if plan.seeds.is_empty() || plan.arms.is_empty() {
-            return Err("a plan needs at least one seed and one [[arm]]".into());
+            return Err(invalid!("a plan needs at least one seed and one [[arm]]"));
         }
         let mut seeds = plan.seeds.clone();
         seeds.sort_unstable();
         if seeds.windows(2).any(|w| w[0] == w[1]) {
-            return Err("the plan's seeds must be distinct".into());
+            return Err(invalid!("the plan's seeds must be distinct"));
         }
         for (i, arm) in plan.arms.iter().enumerate() {
             if !folder_safe(&arm.name) {
-                return Err(format!("arm name {:?}: use letters, digits, '_', '-' and '.'", arm.name));
+                return Err(invalid!("arm name {:?}: use letters, digits, '_', '-' and '.'", arm.name));
             }
             if plan.arms[..i].iter().any(|a| a.name == arm.name) {
-                return Err(format!("two arms are named {:?}", arm.name));
+                return Err(invalid!("two arms are named {:?}", arm.name));
             }
         }
         if plan.base.contains_key("seed") || plan.arms.iter().any(|a| a.config.contains_key("seed")) {
-            return Err("`seed` is set by the plan's `seeds`, not in a config table".into());
+            return Err(invalid!("`seed` is set by the plan's `seeds`, not in a config table"));
         }
         let configs = plan.arms.iter().map(|arm| plan.config(arm, plan.seeds[0])).collect::<Result<Vec<_>>>()?;
         if configs.iter().any(|c| c.env != configs[0].env) {
-            return Err("a plan is one benchmark: every arm must have the same env".into());
+            return Err(invalid!("a plan is one benchmark: every arm must have the same env"));
         }
         for c in &plan.comparisons {
             let (b, k) = (plan.arm_index(&c.baseline)?, plan.arm_index(&c.candidate)?);
             let setting = |c: &RunConfig| (c.epochs, c.half_width);
             if b == k || setting(&configs[b]) != setting(&configs[k]) {
-                return Err(format!("compare {} against {}: two arms of one N_epoch and training box", c.candidate, c.baseline));
+                return Err(invalid!("compare {} against {}: two arms of one N_epoch and training box", c.candidate, c.baseline));
             }
         }
         for (i, figure) in plan.figures.iter().enumerate() {
             if !folder_safe(figure.name()) || plan.figures[..i].iter().any(|f| f.name() == figure.name()) {
-                return Err(format!("figure name {:?}: distinct names of letters, digits, '_', '-' and '.'", figure.name()));
+                return Err(invalid!("figure name {:?}: distinct names of letters, digits, '_', '-' and '.'", figure.name()));
             }
             if figure.arms().is_empty() {
-                return Err(format!("figure {}: name at least one arm", figure.name()));
+                return Err(invalid!("figure {}: name at least one arm", figure.name()));
             }
             for arm in figure.arms() {
                 plan.arm_index(arm)?;
             }
             match figure {
                 Figure::Samples { seed, name, .. } if !plan.seeds.contains(seed) => {
-                    return Err(format!("figure {name}: seed {seed} is not one of the plan's"));
+                    return Err(invalid!("figure {name}: seed {seed} is not one of the plan's"));
                 }
-                Figure::Epochs { at, name, .. } if at.is_empty() => return Err(format!("figure {name}: `at` names no task")),
+                Figure::Epochs { at, name, .. } if at.is_empty() => return Err(invalid!("figure {name}: `at` names no task")),
                 _ => {}
             }
         }
@@ -184,16 +185,16 @@ impl Plan {
     }
 
     pub(crate) fn arm_index(&self, name: &str) -> Result<usize> {
-        self.arms.iter().position(|a| a.name == name).ok_or_else(|| format!("no arm is named {name:?}"))
+        self.arms.iter().position(|a| a.name == name).ok_or_else(|| invalid!("no arm is named {name:?}"))
     }
 
     /// The run config of `arm` at `seed`: SPEC §7's defaults, the plan's base, the arm's config.
     pub(crate) fn config(&self, arm: &Arm, seed: u64) -> Result<RunConfig> {
         let mut table = merged(&self.base, &arm.config);
-        table.insert("seed".into(), toml::Value::Integer(i64::try_from(seed).map_err(|_| format!("seed {seed} is too large"))?));
-        let text = toml::to_string(&table).map_err(|e| e.to_string())?;
-        let config = RunConfig::from_toml(&text).map_err(|e| format!("arm {}: {e}", arm.name))?;
-        config.validate().map_err(|e| format!("arm {}: {e}", arm.name))?;
+        table.insert("seed".into(), toml::Value::Integer(i64::try_from(seed).map_err(|_| invalid!("seed {seed} is too large"))?));
+        let text = toml::to_string(&table).map_err(|e| Error::Invalid(e.to_string()))?;
+        let config = RunConfig::from_toml(&text).map_err(|e| e.context(format!("arm {}", arm.name)))?;
+        config.validate().map_err(|e| e.context(format!("arm {}", arm.name)))?;
         Ok(config)
     }
 
@@ -281,7 +282,7 @@ arms = ["uniform"]
         ];
         for (text, reason) in cases {
             let e = Plan::parse(&text).unwrap_err();
-            assert!(e.contains(reason), "{reason}: {e}");
+            assert!(e.to_string().contains(reason), "{reason}: {e}");
         }
     }
 }

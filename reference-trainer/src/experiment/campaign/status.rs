@@ -30,7 +30,6 @@ pub(crate) fn status(plan: &Plan, runs: &[PlannedRun], found: &[Progress]) -> Re
         _ if all_n > 0 => Some(all_s / all_n as f64),
         _ => None,
     };
-    let err = |e: std::fmt::Error| e.to_string();
     for (a, arm) in plan.arms.iter().enumerate() {
         let mine: Vec<(&PlannedRun, Progress)> = runs.iter().zip(found.iter().copied()).filter(|(r, _)| r.arm == a).collect();
         let trained = mine.iter().filter(|(_, p)| !matches!(p, Progress::Training(_))).count();
@@ -38,7 +37,7 @@ pub(crate) fn status(plan: &Plan, runs: &[PlannedRun], found: &[Progress]) -> Re
         let done: u64 = mine.iter().map(|(r, p)| u64::from(epochs_done(*p, &r.config))).sum();
         let total: u64 = mine.iter().map(|(r, _)| u64::from(r.config.epochs)).sum();
         let measured = if seconds[a].1 > 0 { format!("{:.3}", seconds[a].0 / seconds[a].1 as f64) } else { "—".into() };
-        writeln!(out, "| {} | {} | {trained} | {evaluated} | {done}/{total} | {measured} |", arm.name, mine.len()).map_err(err)?;
+        writeln!(out, "| {} | {} | {trained} | {evaluated} | {done}/{total} | {measured} |", arm.name, mine.len())?;
     }
     // What is left, per stage: epochs, and seconds at the measured epoch times (None: not measurable yet).
     let mut stages: std::collections::BTreeMap<u32, (u64, Option<f64>)> = std::collections::BTreeMap::new();
@@ -62,22 +61,21 @@ pub(crate) fn status(plan: &Plan, runs: &[PlannedRun], found: &[Progress]) -> Re
         .collect();
     let to_evaluate = found.iter().filter(|p| **p != Progress::Evaluated).count();
     let finished = found.iter().filter(|p| **p == Progress::Evaluated).count();
-    writeln!(out, "\n{finished} of {} runs finished and evaluated; {} to train, {to_evaluate} to evaluate.", runs.len(), unfinished.len())
-        .map_err(err)?;
+    writeln!(out, "\n{finished} of {} runs finished and evaluated; {} to train, {to_evaluate} to evaluate.", runs.len(), unfinished.len())?;
     let hours = |s: f64| format!("about {:.2} h", s / 3600.0);
     let (epochs, seconds) = stages.values().fold((0, Some(0.0)), |(e, s), &(le, ls)| (e + le, s.zip(ls).map(|(a, b)| a + b)));
     let estimate = match seconds {
         Some(s) => format!("{} of training at the measured epoch times, plus the evaluations", hours(s)),
         None => "no epoch of this plan is measured yet, so no estimate".into(),
     };
-    writeln!(out, "{epochs} epochs left: {estimate}.").map_err(err)?;
+    writeln!(out, "{epochs} epochs left: {estimate}.")?;
     if stages.len() > 1 {
         for (stage, &(left, seconds)) in &stages {
-            writeln!(out, "- stage {stage}: {left} epochs, {}", seconds.map_or("not measured yet".into(), hours)).map_err(err)?;
+            writeln!(out, "- stage {stage}: {left} epochs, {}", seconds.map_or("not measured yet".into(), hours))?;
         }
     }
     if !unfinished.is_empty() {
-        writeln!(out, "Unfinished, in campaign order: {}.", unfinished.join(", ")).map_err(err)?;
+        writeln!(out, "Unfinished, in campaign order: {}.", unfinished.join(", "))?;
     }
     Ok(out)
 }

@@ -5,6 +5,7 @@
 use super::figures::draw;
 use super::plan::{Plan, PlannedRun};
 use super::{Progress, progress};
+use crate::error::engine;
 use crate::experiment::evaluation::aggregate_runs;
 use crate::experiment::io::{Result, io, read_csv, write_atomic, write_json};
 use crate::experiment::metrics::{CurvePoint, difficulty_curve};
@@ -40,7 +41,7 @@ impl Evaluated {
     }
 
     pub(crate) fn curve(&self) -> Result<Vec<CurvePoint>> {
-        let space = Space::of(&self.configs[0].engine_config()).map_err(|e| format!("engine config: {e}"))?;
+        let space = Space::of(&self.configs[0].engine_config()).map_err(engine("engine config"))?;
         difficulty_curve(&self.evals, |r| space.difficulty([r.task_x, r.task_y]))
     }
 }
@@ -75,7 +76,7 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
     let first = &runs[0].config;
     let mut table = format!("# {}\n\n", plan.title);
     if !plan.claim.is_empty() {
-        writeln!(table, "The paper's claim: {}\n", plan.claim.trim()).map_err(|e| e.to_string())?;
+        writeln!(table, "The paper's claim: {}\n", plan.claim.trim())?;
     }
     let finished = arms.iter().map(|a| a.configs.len()).sum::<usize>();
     writeln!(
@@ -87,8 +88,7 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
         seeds_text(&plan.seeds),
         runs.len(),
         if finished < runs.len() { " — a partial campaign: read each row with its seeds" } else { "" }
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
 
     // Per arm: the seed average and its figure (Fig. 4 / Fig. 10), and the metrics.
     let mut header_done = false;
@@ -103,13 +103,16 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
         let metrics = named_metrics(&arm.configs[0], &mean);
         if !header_done {
             let names: Vec<&str> = metrics.iter().map(|(n, _)| *n).collect();
-            writeln!(table, "## Per arm\n\n| arm | N_epoch | seeds | {} |\n|---|---|---|{}", names.join(" | "), "---|".repeat(names.len()))
-                .map_err(|e| e.to_string())?;
+            writeln!(
+                table,
+                "## Per arm\n\n| arm | N_epoch | seeds | {} |\n|---|---|---|{}",
+                names.join(" | "),
+                "---|".repeat(names.len())
+            )?;
             header_done = true;
         }
         let values: Vec<String> = metrics.iter().map(|(_, v)| format!("{v:.2}")).collect();
-        writeln!(table, "| {label} | {} | {} | {} |", arm.configs[0].epochs, seeds_text(&arm.seeds()), values.join(" | "))
-            .map_err(|e| e.to_string())?;
+        writeln!(table, "| {label} | {} | {} | {} |", arm.configs[0].epochs, seeds_text(&arm.seeds()), values.join(" | "))?;
     }
     if !header_done {
         table += "No run is evaluated yet.\n";
@@ -119,7 +122,7 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
     for c in &plan.comparisons {
         let (b, k) = (plan.arm_index(&c.baseline)?, plan.arm_index(&c.candidate)?);
         let common: Vec<u64> = arms[b].seeds().into_iter().filter(|s| arms[k].seeds().contains(s)).collect();
-        writeln!(table, "\n## {} against {}\n", plan.label(k), plan.label(b)).map_err(|e| e.to_string())?;
+        writeln!(table, "\n## {} against {}\n", plan.label(k), plan.label(b))?;
         if common.is_empty() {
             table += "No seed is evaluated in both arms yet.\n";
             continue;
@@ -144,15 +147,14 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
     for (a, arm) in arms.iter().enumerate() {
         if !arm.configs.is_empty() {
             let stem = if first.env == crate::algorithm::env::EnvKind::Navigation { "heatmap" } else { "scores" };
-            writeln!(table, "- {}: ![{}](arms/{}/{stem}.png)", plan.label(a), plan.label(a), plan.arms[a].name)
-                .map_err(|e| e.to_string())?;
+            writeln!(table, "- {}: ![{}](arms/{}/{stem}.png)", plan.label(a), plan.label(a), plan.arms[a].name)?;
         }
     }
     let figures = out.join("figures");
     fs::create_dir_all(&figures).map_err(io(&figures))?;
     for figure in &plan.figures {
         for line in draw(plan, &arms, runs, figure, &figures)? {
-            writeln!(table, "- {line}").map_err(|e| e.to_string())?;
+            writeln!(table, "- {line}")?;
         }
     }
     write_atomic(&out.join("table.md"), table.as_bytes())?;
