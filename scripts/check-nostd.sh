@@ -14,7 +14,7 @@ if ! rustup target list --installed 2>/dev/null | grep -qx "$target"; then
   rustup target add "$target" >/dev/null 2>&1 || true
 fi
 if rustup target list --installed 2>/dev/null | grep -qx "$target"; then
-  cargo build -p rmrl-gts-core --release --quiet --target "$target"
+  cargo build --locked -p rmrl-gts-core --release --quiet --target "$target"
   echo "no_std check: core built for $target"
   # The probe (the paper's 1D engine, EngineOf<30, 40>, in a static) linked for the
   # target with LTO: what a firmware image carries for it, by section.

@@ -4,8 +4,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 prefix=${1:-/usr/local}
-version=$(sed -n 's/^version = "\(.*\)"/\1/p' "$root/Cargo.toml" | head -n 1)
-cargo build --release -p rmrl-gts-ffi --quiet --manifest-path "$root/Cargo.toml"
+version=$(bash "$root/scripts/lib-version.sh")
+cargo build --locked --release -p rmrl-gts-ffi --quiet --manifest-path "$root/Cargo.toml"
 install -d "$prefix/lib/pkgconfig" "$prefix/include"
 install -m 644 "$root/target/release/librmrl_gts.a" "$prefix/lib/"
 # The versioned file, its SONAME link (librmrl_gts.so.MAJOR, what programs load) and

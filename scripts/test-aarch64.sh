@@ -3,19 +3,17 @@
 # (the kernels' fixed-order tests and the check of matrixmultiply's NEON kernel
 # against the blocked-FMA model among them), and it replays the committed golden
 # run tests/golden/navigation-small bit for bit.
-# Installs what it needs: the rustup target and Debian's cross gcc and qemu-user.
+# Needs the rustup target and Debian's cross gcc and qemu-user, which
+# `scripts/setup.sh --for-tests` installs.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 target=aarch64-unknown-linux-gnu
-# The target comes from rustup's server and the tools from Debian's: on a machine
-# that reaches neither, say so loudly and check nothing (the x86-64 tests still run).
-unavailable() { echo "test-aarch64: NOT RUN: $1 could not be installed here; the aarch64 bits are unchecked" >&2; exit 0; }
-rustup target list --installed | grep -qx "$target" || rustup target add "$target" || unavailable "the rustup target $target"
-if ! command -v aarch64-linux-gnu-gcc >/dev/null || ! command -v qemu-aarch64 >/dev/null; then
-  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user >/dev/null; } ||
-    unavailable "gcc-aarch64-linux-gnu or qemu-user"
-fi
+# On a machine where setup could not install them, say so loudly and check nothing
+# (the x86-64 tests still run).
+unavailable() { echo "test-aarch64: NOT RUN: $1 is not installed (scripts/setup.sh --for-tests); the aarch64 bits are unchecked" >&2; exit 0; }
+rustup target list --installed | grep -qx "$target" || unavailable "the rustup target $target"
+command -v aarch64-linux-gnu-gcc >/dev/null && command -v qemu-aarch64 >/dev/null || unavailable "gcc-aarch64-linux-gnu or qemu-user"
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
 export CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu"

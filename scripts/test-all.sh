@@ -6,12 +6,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/setup.sh
+bash scripts/setup.sh --for-tests
 bash scripts/setup-mujoco.sh
-# The kill-at-any-write test injects faults with strace (shipped with this machine kind).
-command -v strace >/dev/null || { apt-get update -qq && apt-get install -y -qq strace >/dev/null; }
-# The CMake package's consumers build with Debian's cmake.
-command -v cmake >/dev/null || { apt-get update -qq && apt-get install -y -qq cmake >/dev/null; }
 # Style, lints and docs hold with warnings as errors, MuJoCo feature included.
 cargo fmt --all --check
 cargo clippy --locked --workspace --all-targets --features rmrl-gts-trainer/mujoco -- -D warnings

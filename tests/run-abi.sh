@@ -7,25 +7,26 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-cargo build --release -p rmrl-gts-ffi --quiet
+cargo build --locked --release -p rmrl-gts-ffi --quiet
 lib="$root/target/release"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-static_libs="-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc"
-cflags="-std=c11 -Wall -Wextra -Werror -pedantic -I$root/include"
-cxxflags="-std=c++17 -Wall -Wextra -Werror -pedantic -I$root/include"
+static_libs=(-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc)
+cflags=(-std=c11 -Wall -Wextra -Werror -pedantic "-I$root/include")
+cxxflags=(-std=c++17 -Wall -Wextra -Werror -pedantic "-I$root/include")
 
-cc $cflags tests/c/curriculum.c "$lib/librmrl_gts.a" $static_libs -o "$out/c_static"
+cc "${cflags[@]}" tests/c/curriculum.c "$lib/librmrl_gts.a" "${static_libs[@]}" -o "$out/c_static"
 # The build tree has librmrl_gts.so only; programs linked against it load its SONAME
 # (librmrl_gts.so.MAJOR), so they link against a folder laid out as an install is.
-major=$(sed -n 's/^version = "\([0-9]*\)\..*/\1/p' Cargo.toml | head -n 1)
+version=$(bash scripts/lib-version.sh)
+major=${version%%.*}
 shared="$out/lib"
 mkdir -p "$shared"
 cp "$lib/librmrl_gts.so" "$shared/librmrl_gts.so.$major"
 ln -s "librmrl_gts.so.$major" "$shared/librmrl_gts.so"
-cc $cflags tests/c/curriculum.c -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -lm -o "$out/c_shared"
-c++ $cxxflags tests/cpp/curriculum.cpp "$lib/librmrl_gts.a" $static_libs -o "$out/cpp_static"
-c++ $cxxflags tests/cpp/curriculum.cpp -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -o "$out/cpp_shared"
+cc "${cflags[@]}" tests/c/curriculum.c -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -lm -o "$out/c_shared"
+c++ "${cxxflags[@]}" tests/cpp/curriculum.cpp "$lib/librmrl_gts.a" "${static_libs[@]}" -o "$out/cpp_static"
+c++ "${cxxflags[@]}" tests/cpp/curriculum.cpp -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -o "$out/cpp_shared"
 
 run() {
   echo "== $1"
@@ -35,10 +36,10 @@ run() {
     "$out/$1"
   fi
 }
-cc $cflags tests/c/readme_example.c "$lib/librmrl_gts.a" $static_libs -o "$out/readme_example"
+cc "${cflags[@]}" tests/c/readme_example.c "$lib/librmrl_gts.a" "${static_libs[@]}" -o "$out/readme_example"
 # The header-only C++ wrapper, include/rmrl_gts.hpp.
-c++ $cxxflags tests/cpp/wrapper.cpp "$lib/librmrl_gts.a" $static_libs -o "$out/wrapper_static"
-c++ $cxxflags tests/cpp/wrapper.cpp -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -o "$out/wrapper_shared"
+c++ "${cxxflags[@]}" tests/cpp/wrapper.cpp "$lib/librmrl_gts.a" "${static_libs[@]}" -o "$out/wrapper_static"
+c++ "${cxxflags[@]}" tests/cpp/wrapper.cpp -L"$shared" -lrmrl_gts -Wl,-rpath,"$shared" -o "$out/wrapper_shared"
 for bin in c_static c_shared cpp_static cpp_shared wrapper_static wrapper_shared; do run "$bin"; done
 run readme_example && echo "README example: 1 passed, 0 failed"
 
@@ -67,7 +68,8 @@ echo "== pkg-config"
 prefix="$out/prefix"
 bash scripts/install-lib.sh "$prefix" >/dev/null
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
-cc $cflags tests/c/curriculum.c $(pkg-config --cflags --libs rmrl_gts) -Wl,-rpath,"$prefix/lib" -lm -o "$out/c_pkgconfig"
+read -ra pkg_flags <<< "$(pkg-config --cflags --libs rmrl_gts)"
+cc "${cflags[@]}" tests/c/curriculum.c "${pkg_flags[@]}" -Wl,-rpath,"$prefix/lib" -lm -o "$out/c_pkgconfig"
 "$out/c_pkgconfig" | tail -n 1
 # The installed program loads the library by its SONAME link.
 readelf -d "$out/c_pkgconfig" | grep -q "Shared library: \[librmrl_gts.so.$major\]" || { echo "c_pkgconfig does not need librmrl_gts.so.$major" >&2; exit 1; }
