@@ -1,10 +1,29 @@
-//! Natural cubic spline fill of one line of bins (SPEC §5).
+//! The fill of one line of bins from its known ones (SPEC §5): the paper's
+//! natural cubic spline, and two interpolants that cannot overshoot (SPEC §9).
 //!
-//! Bins with a known value are the knots; the others get the spline's value
-//! at their centre between the first and last knot, and the nearest knot's
-//! value outside (no extrapolation). One knot: constant. No knot: unchanged.
+//! Bins with a known value are the knots; the others get the interpolant's
+//! value at their centre between the first and last knot, and the nearest
+//! knot's value outside (no extrapolation). One knot: constant. No knot: unchanged.
+//!
+//! The natural spline can overshoot: between knots it may rise above every
+//! known score, and that bin then gets the highest f̄ and p = 0. `Pchip`
+//! (Fritsch–Carlson's monotone cubic) and `Linear` keep every filled value
+//! between the two knots around it. The engine fills with the natural spline;
+//! the other two are not yet selectable in its configuration.
 
 use crate::MAX_BINS_PER_AXIS;
+
+/// How a line's unknown bins are filled between its knots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// The paper's natural cubic spline (second derivative 0 at the end knots).
+    NaturalSpline,
+    /// Fritsch–Carlson's monotone piecewise cubic Hermite interpolant: on each
+    /// knot interval it stays between the interval's two knot values.
+    Pchip,
+    /// Straight lines between neighbouring knots.
+    Linear,
+}
 
 /// Fills `values[i]` for every `i` with `!known[i]`. `xs` must be increasing;
 /// all three slices have the same length, at most `MAX_BINS_PER_AXIS`.
@@ -12,11 +31,17 @@ pub fn fill_line(xs: &[f64], values: &mut [f64], known: &[bool]) {
     Knots::new(xs, known).fill(xs, values);
 }
 
+/// [`fill_line`] with the interpolant `mode`.
+pub fn fill_line_with(mode: Interpolation, xs: &[f64], values: &mut [f64], known: &[bool]) {
+    Knots::with(mode, xs, known).fill(xs, values);
+}
+
 /// The knot positions of a line and the LU factors of their natural-spline
 /// system, which depend on x alone: lines sharing knots (the columns of a 2D
 /// fill) factor once, and filling costs no division.
 #[derive(Clone, Debug)]
 pub struct Knots {
+    mode: Interpolation,
     len: usize,
     /// Indices into the line of the known points, and their x.
     index: [u8; MAX_BINS_PER_AXIS],
@@ -32,7 +57,14 @@ pub struct Knots {
 impl Knots {
     /// The knots of a line: the points with `known[i]`, and their spline system's factors.
     pub fn new(xs: &[f64], known: &[bool]) -> Self {
+        Knots::with(Interpolation::NaturalSpline, xs, known)
+    }
+
+    /// The knots of a line for the interpolant `mode` (only the natural spline
+    /// has a system to factor).
+    pub fn with(mode: Interpolation, xs: &[f64], known: &[bool]) -> Self {
         let mut k = Knots {
+            mode,
             len: 0,
             index: [0; MAX_BINS_PER_AXIS],
             x: [0.0; MAX_BINS_PER_AXIS],
@@ -51,7 +83,7 @@ impl Knots {
             k.h[j] = k.x[j + 1] - k.x[j];
             k.inv_h[j] = 1.0 / k.h[j];
         }
-        for j in 1..n.saturating_sub(1) {
+        for j in (1..n.saturating_sub(1)).filter(|_| mode == Interpolation::NaturalSpline) {
             k.inv_pivot[j] = 1.0 / (2.0 * (k.h[j - 1] + k.h[j]) - k.h[j - 1] * k.upper[j - 1]);
             k.upper[j] = k.h[j] * k.inv_pivot[j];
         }
@@ -71,7 +103,27 @@ impl Knots {
         let (first, last) = (self.index[0] as usize, self.index[k - 1] as usize);
         values[..first].fill(y[0]);
         values[last + 1..].fill(y[k - 1]);
-        let m = self.second_derivatives(&y[..k]);
+        if k == 1 {
+            return;
+        }
+        match self.mode {
+            Interpolation::NaturalSpline => self.fill_natural(xs, values, &y[..k]),
+            Interpolation::Pchip => self.fill_hermite(xs, values, &y[..k], &self.pchip_slopes(&y[..k])),
+            Interpolation::Linear => {
+                for j in 0..k - 1 {
+                    let (i0, i1) = (self.index[j] as usize, self.index[j + 1] as usize);
+                    for (v, &x) in values[i0 + 1..i1].iter_mut().zip(&xs[i0 + 1..i1]) {
+                        // y0 + Δy·t: exactly y0 where Δy = 0, and within [y0, y1] for t in [0, 1].
+                        *v = y[j] + (y[j + 1] - y[j]) * ((x - self.x[j]) * self.inv_h[j]);
+                    }
+                }
+            }
+        }
+    }
+
+    fn fill_natural(&self, xs: &[f64], values: &mut [f64], y: &[f64]) {
+        let k = y.len();
+        let m = self.second_derivatives(y);
         for j in 0..k - 1 {
             let (i0, i1) = (self.index[j] as usize, self.index[j + 1] as usize);
             if i1 == i0 + 1 {
@@ -82,6 +134,60 @@ impl Knots {
                 *v = segment.at(x);
             }
         }
+    }
+
+    /// The cubic Hermite interpolant of knot values `y` and knot slopes `d`.
+    fn fill_hermite(&self, xs: &[f64], values: &mut [f64], y: &[f64], d: &[f64; MAX_BINS_PER_AXIS]) {
+        for j in 0..y.len() - 1 {
+            let (i0, i1) = (self.index[j] as usize, self.index[j + 1] as usize);
+            let (h, dy) = (self.h[j], y[j + 1] - y[j]);
+            for (v, &x) in values[i0 + 1..i1].iter_mut().zip(&xs[i0 + 1..i1]) {
+                let t = (x - self.x[j]) * self.inv_h[j];
+                let t2 = t * t;
+                let (h01, h10, h11) = (t2 * (3.0 - 2.0 * t), t * (1.0 - t) * (1.0 - t), t2 * (t - 1.0));
+                // Written about y0 so that flat data (Δy = 0, d = 0) gives exactly y0.
+                *v = y[j] + dy * h01 + h * (d[j] * h10 + d[j + 1] * h11);
+            }
+        }
+    }
+
+    /// Fritsch–Carlson's knot slopes: 0 at a local extremum or flat step, else
+    /// the weighted harmonic mean of the neighbouring secants (weights
+    /// 2h_j + h_{j−1} and h_j + 2h_{j−1}); at the ends the three-point
+    /// estimate, set to 0 against the first secant's sign and limited to 3 times
+    /// it where the secants change sign (as SciPy's PchipInterpolator).
+    fn pchip_slopes(&self, y: &[f64]) -> [f64; MAX_BINS_PER_AXIS] {
+        let k = y.len();
+        let mut d = [0.0; MAX_BINS_PER_AXIS];
+        let mut delta = [0.0; MAX_BINS_PER_AXIS];
+        for j in 0..k - 1 {
+            delta[j] = (y[j + 1] - y[j]) * self.inv_h[j];
+        }
+        if k == 2 {
+            d[0] = delta[0];
+            d[1] = delta[0];
+            return d;
+        }
+        for j in 1..k - 1 {
+            let (a, b) = (delta[j - 1], delta[j]);
+            if a * b > 0.0 {
+                let (w1, w2) = (2.0 * self.h[j] + self.h[j - 1], self.h[j] + 2.0 * self.h[j - 1]);
+                d[j] = (w1 + w2) / (w1 / a + w2 / b);
+            }
+        }
+        let end = |h0: f64, h1: f64, s0: f64, s1: f64| {
+            let e = ((2.0 * h0 + h1) * s0 - h0 * s1) / (h0 + h1);
+            if sign(e) != sign(s0) {
+                0.0
+            } else if sign(s0) != sign(s1) && e.abs() > 3.0 * s0.abs() {
+                3.0 * s0
+            } else {
+                e
+            }
+        };
+        d[0] = end(self.h[0], self.h[1], delta[0], delta[1]);
+        d[k - 1] = end(self.h[k - 2], self.h[k - 3], delta[k - 2], delta[k - 3]);
+        d
     }
 
     /// The spline's second derivatives M at the knots, M₀ = M_{k−1} = 0, from
@@ -103,6 +209,17 @@ impl Knots {
             m[j] -= self.upper[j] * m[j + 1];
         }
         m
+    }
+}
+
+/// −1, 0 or 1 by the sign of `x` (0 for ±0).
+fn sign(x: f64) -> i8 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
     }
 }
 
@@ -231,5 +348,104 @@ mod tests {
         let v = filled(&xs, &values, &known);
         assert_eq!(v.len(), n);
         assert!(v.iter().all(|x| x.is_finite()));
+    }
+
+    fn filled_with(mode: Interpolation, xs: &[f64], values: &[f64], known: &[bool]) -> [f64; 16] {
+        let mut v = [0.0; 16];
+        v[..values.len()].copy_from_slice(values);
+        fill_line_with(mode, xs, &mut v[..values.len()], known);
+        v
+    }
+
+    #[test]
+    fn pchip_worked_by_hand_through_three_knots() {
+        // Knots (0,0), (1,1), (2,0): secants 1 and −1 change sign, so the middle slope is 0.
+        // End slope at 0: ((2·1 + 1)·1 − 1·(−1))/2 = 2, the first secant's sign, not over 3·1.
+        // At x = 0.5 (t = 1/2): h01 = 1/2, h10 = 1/8, h11 = −1/8, so
+        // S = 0 + 1·(1/2) + 1·(2·(1/8) + 0·(−1/8)) = 0.75; x = 1.5 mirrors it.
+        let xs = [0.0, 0.5, 1.0, 1.5, 2.0];
+        let v = filled_with(Interpolation::Pchip, &xs, &[0.0, 9.0, 1.0, 9.0, 0.0], &[true, false, true, false, true]);
+        assert_eq!((v[1], v[3]), (0.75, 0.75));
+        assert_eq!([v[0], v[2], v[4]], [0.0, 1.0, 0.0]);
+    }
+
+    #[test]
+    fn linear_worked_by_hand() {
+        // Knots (0,0), (1,1), (3,0): at 0.5 half of 1; at 2 half-way down from 1 to 0.
+        let xs = [0.0, 0.5, 1.0, 2.0, 3.0];
+        let v = filled_with(Interpolation::Linear, &xs, &[0.0, 9.0, 1.0, 9.0, 0.0], &[true, false, true, false, true]);
+        assert_eq!((v[1], v[3]), (0.5, 0.5));
+    }
+
+    #[test]
+    fn a_step_overshoots_with_the_natural_spline_and_not_with_pchip_or_linear() {
+        // Knots 0, 0, 1, 1 at x = 0, 1, 2, 3 (bins every 0.5). The natural spline's M:
+        // 4M₁ + M₂ = 6, M₁ + 4M₂ = −6 ⇒ M₁ = 2, M₂ = −2; on [0, 1], S(b) = b(−1/3 + b²/3),
+        // so S(0.5) = −0.125, below every known value, and S(2.5) = 1.125 by symmetry.
+        // Pchip's slopes at the flat steps are 0 (the secants 0, 1, 0 meet a 0), so it
+        // rises from 0 to 1 on [1, 2] only, through 1/2 at 1.5.
+        let xs: [f64; 7] = core::array::from_fn(|i| 0.5 * i as f64);
+        let known = [true, false, true, false, true, false, true];
+        let values = [0.0, 9.0, 0.0, 9.0, 1.0, 9.0, 1.0];
+        let natural = filled_with(Interpolation::NaturalSpline, &xs, &values, &known);
+        assert!((natural[1] + 0.125).abs() < 1e-15 && (natural[5] - 1.125).abs() < 1e-15, "{natural:?}");
+        assert_eq!(natural, filled(&xs, &values, &known), "fill_line is the natural spline");
+        let pchip = filled_with(Interpolation::Pchip, &xs, &values, &known);
+        assert_eq!(&pchip[..7], &[0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0]);
+        let linear = filled_with(Interpolation::Linear, &xs, &values, &known);
+        assert_eq!(&linear[..7], &[0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn pchip_and_linear_never_leave_the_range_of_the_knots_around_a_bin() {
+        // 2000 random lines of 16 bins with 2 to 16 random knots, uneven values
+        // over five orders of magnitude: each filled bin lies between its two
+        // bracketing knots' values (so no fill leaves the observed range), flat
+        // stretches stay exactly flat, and outside the knots the nearest is held.
+        let mut rng = crate::Pcg32::new(7, 1);
+        let xs: [f64; 16] = core::array::from_fn(|i| -0.75 + 0.1 * i as f64);
+        for _ in 0..2000 {
+            let known: [bool; 16] = core::array::from_fn(|_| rng.next_unit() < 0.4);
+            if known.iter().filter(|&&k| k).count() < 2 {
+                continue;
+            }
+            let scale = [1e-3, 1.0, 1e2][(rng.next_unit() * 3.0) as usize % 3];
+            let values: [f64; 16] = core::array::from_fn(|i| {
+                if !known[i] {
+                    f64::NAN
+                } else if rng.next_unit() < 0.2 {
+                    0.5 // repeated values: flat steps
+                } else {
+                    scale * (rng.next_unit() - 0.5)
+                }
+            });
+            for mode in [Interpolation::Pchip, Interpolation::Linear] {
+                let v = filled_with(mode, &xs, &values, &known);
+                let knots: heapless::Vec<usize, 16> = (0..16).filter(|&i| known[i]).collect();
+                for w in knots.windows(2) {
+                    let (a, b) = (values[w[0]], values[w[1]]);
+                    for (i, &x) in v.iter().enumerate().take(w[1]).skip(w[0] + 1) {
+                        assert!(x >= a.min(b) && x <= a.max(b), "{mode:?}: bin {i} = {x} outside [{a}, {b}]");
+                        if a == b {
+                            assert_eq!(x.to_bits(), a.to_bits(), "{mode:?}: a flat step stays exactly flat");
+                        }
+                    }
+                }
+                assert!(v[..knots[0]].iter().all(|&x| x == values[knots[0]]));
+                assert!(v[knots[knots.len() - 1] + 1..].iter().all(|&x| x == values[knots[knots.len() - 1]]));
+            }
+        }
+    }
+
+    #[test]
+    fn every_interpolant_keeps_the_one_and_no_knot_rules() {
+        let xs = [0.0, 1.0, 2.0];
+        for mode in [Interpolation::NaturalSpline, Interpolation::Pchip, Interpolation::Linear] {
+            assert_eq!(&filled_with(mode, &xs, &[0.0, -4.0, 0.0], &[false, true, false])[..3], &[-4.0, -4.0, -4.0]);
+            assert_eq!(&filled_with(mode, &xs, &[1.0, 2.0, 3.0], &[false; 3])[..3], &[1.0, 2.0, 3.0]);
+            // Two knots: the straight line, for all three.
+            let v = filled_with(mode, &[0.0, 1.0, 2.0, 3.0], &[2.0, 0.0, 0.0, 8.0], &[true, false, false, true]);
+            assert!((v[1] - 4.0).abs() < 1e-14 && (v[2] - 6.0).abs() < 1e-14, "{mode:?}: {v:?}");
+        }
     }
 }
