@@ -79,8 +79,7 @@ fn bad_argument(py: Python<'_>, message: String) -> PyErr {
 /// A value by its name in the core's table, or a ConfigError naming the choices.
 fn parse<T: Named>(py: Python<'_>, what: &str, name: &str) -> PyResult<T> {
     T::from_name(name).map_err(|_| {
-        let names: Vec<&str> = T::ALL.iter().map(|v| v.name()).collect();
-        let err = ConfigError::new_err(format!("{what} must be one of {}, not {name:?}", names.join(", ")));
+        let err = ConfigError::new_err(format!("{what} must be one of {}, not {name:?}", T::NAMES.join(", ")));
         let _ = err.value(py).setattr("kind", format!("invalid_{what}"));
         err
     })
