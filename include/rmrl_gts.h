@@ -39,6 +39,19 @@
 // [−L, L]²; difficulty max(|x|, |y|).
 #define RMRL_GTS_SPACE_SYMMETRIC_2D 2
 
+// A box of 1 to 3 axes (`RmrlGtsBoxConfig`); `rmrl_gts_get_config` reports
+// it with this code and the τ fields 0.
+#define RMRL_GTS_SPACE_BOX 3
+
+// The paper's natural cubic spline between sampled bins.
+#define RMRL_GTS_INTERPOLATION_NATURAL_SPLINE 0
+
+// Fritsch–Carlson monotone cubic: never outside its neighbouring sampled values.
+#define RMRL_GTS_INTERPOLATION_PCHIP 1
+
+// Straight lines between sampled bins.
+#define RMRL_GTS_INTERPOLATION_LINEAR 2
+
 // MAML's baseline: uniform over the box at every epoch.
 #define RMRL_GTS_STRATEGY_UNIFORM 0
 
@@ -75,8 +88,21 @@
 // Bins per axis the engine can hold.
 #define RMRL_GTS_MAX_BINS_PER_AXIS 64
 
-// The largest snapshot any engine writes, in bytes.
+// Bins in all the engine can hold.
+#define RMRL_GTS_MAX_BINS 4096
+
+// Axes a box can have.
+#define RMRL_GTS_MAX_DIM 3
+
+// The largest snapshot an engine of the paper's spaces with the natural
+// spline writes (format version 2), in bytes: every engine `rmrl_gts_new`
+// and `rmrl_gts_init` make, until one restores a box's snapshot.
 #define RMRL_GTS_MAX_SNAPSHOT_LEN 86134
+
+// The largest snapshot any engine writes (format version 3: box spaces and
+// interpolations beyond the natural spline), in bytes. `rmrl_gts_snapshot_len`
+// gives one engine's.
+#define RMRL_GTS_MAX_BOX_SNAPSHOT_LEN 88306
 
 // The status every entry point returns: `RMRL_GTS_OK` (0) or the reason the
 // call was refused, in which case nothing was changed. Each value's comment
@@ -94,7 +120,7 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_MISALIGNED = 2,
   // internal error caught at the ABI boundary; the engine is unchanged
   RMRL_GTS_ERR_INTERNAL = 3,
-  // space kind must be one_sided_1d, symmetric_1d or symmetric_2d
+  // space kind must be one_sided_1d, symmetric_1d, symmetric_2d or box
   RMRL_GTS_ERR_INVALID_SPACE_KIND = 10,
   // strategy must be uniform, approach1, approach2 or rmrl_gts
   RMRL_GTS_ERR_INVALID_STRATEGY = 11,
@@ -146,6 +172,12 @@ enum RmrlGtsStatus
   RMRL_GTS_ERR_COUNT_OVERFLOW = 34,
   // epochs run from 0 to 4294967294: the epoch counter is at its end
   RMRL_GTS_ERR_EPOCHS_EXHAUSTED = 35,
+  // interpolation must be natural_spline, pchip or linear
+  RMRL_GTS_ERR_INVALID_INTERPOLATION = 36,
+  // a box has 1, 2 or 3 axes, and the fields of the axes past them are 0
+  RMRL_GTS_ERR_INVALID_DIMENSION = 37,
+  // the easy point must lie in the box and every scale in [1e-60, 1e100]
+  RMRL_GTS_ERR_INVALID_EASY_POINT = 38,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -188,6 +220,44 @@ typedef struct RmrlGtsConfig {
   uint64_t seed;
 } RmrlGtsConfig;
 
+// A box task space of `dim` axes and the whole configuration around it
+// (SPEC §9): per axis i the interval [low[i], high[i]] in bins bin_width[i]
+// wide, the easy point's coordinate easy[i] and the scale scale[i] > 0;
+// difficulty max_i |x_i − easy_i| / scale_i. Fields of the axes from `dim`
+// on must be 0. A box that is one of the paper's spaces builds that space's
+// engine, bit for bit. Made by `rmrl_gts_box_config_default`; an addition to
+// the ABI beside `RmrlGtsConfig`, which keeps its layout.
+typedef struct RmrlGtsBoxConfig {
+  // The low end of each axis.
+  double low[RMRL_GTS_MAX_DIM];
+  // The high end of each axis.
+  double high[RMRL_GTS_MAX_DIM];
+  // The easy point c: difficulty 0.
+  double easy[RMRL_GTS_MAX_DIM];
+  // s_i: one unit of difficulty along axis i.
+  double scale[RMRL_GTS_MAX_DIM];
+  // dτ_bin along each axis.
+  double bin_width[RMRL_GTS_MAX_DIM];
+  // δ ∈ [0, 1].
+  double delta;
+  // Expanded by SplitMix64, as `RmrlGtsConfig`'s.
+  uint64_t seed;
+  // Axes: 1, 2 or 3.
+  uint32_t dim;
+  // An `RMRL_GTS_STRATEGY_*` code.
+  int32_t strategy;
+  // An `RMRL_GTS_WEIGHT_*` code.
+  int32_t weight_mode;
+  // An `RMRL_GTS_INTERPOLATION_*` code.
+  int32_t interpolation;
+  // N: tasks per epoch, 1 ..= RMRL_GTS_MAX_TASKS.
+  uint32_t tasks_per_epoch;
+  // N_epoch: the schedule's length.
+  uint32_t n_epoch;
+  // n_interval: number of region expansions.
+  uint32_t n_interval;
+} RmrlGtsBoxConfig;
+
 // Approach I's regions, intervals of difficulty d: T_easy d < m1, T_middle
 // m1 ≤ d < m2 (up to d_max inclusive once m2 ≥ d_max), T_difficult the rest.
 // A region need not hold a bin centre: draws come from its own bounds.
@@ -219,13 +289,21 @@ const char *rmrl_gts_status_str(int32_t status);
 // `out` must be NULL or valid for a write of `RmrlGtsConfig`.
 RmrlGtsStatus rmrl_gts_config_default(struct RmrlGtsConfig *out);
 
+// Fills `out` with the paper's velocity setting as a box: one axis [0, 3],
+// easy point 0, scale 1, dτ_bin 0.1, the natural spline, and the other
+// fields as `rmrl_gts_config_default`'s.
+//
+// # Safety
+// `out` must be NULL or valid for a write of `RmrlGtsBoxConfig`.
+RmrlGtsStatus rmrl_gts_box_config_default(struct RmrlGtsBoxConfig *out);
+
 // Bytes of caller memory that `rmrl_gts_init` needs for any config (the
 // largest engine); `rmrl_gts_engine_size_for` gives what one config needs.
 size_t rmrl_gts_engine_size(void);
 
 // Bytes of caller memory that `rmrl_gts_init` needs for `config`: the
-// smallest engine whose capacities hold it (about 7 KB for any 1D config,
-// 62 KB for 2D up to 40 × 40 bins, 150 KB beyond).
+// smallest engine whose capacities hold it (about 9 KB for any 1D config,
+// 64 KB up to 1600 bins, 2D navigation at L = 2 among them, 160 KB beyond).
 //
 // # Safety
 // `config` NULL or valid for a read; `size` NULL or valid for a write.
@@ -254,6 +332,28 @@ RmrlGtsStatus rmrl_gts_init(void *memory,
 // `config` NULL or valid; `out` NULL or valid for a write of one pointer.
 RmrlGtsStatus rmrl_gts_new(const struct RmrlGtsConfig *config, struct RmrlGtsEngine **out);
 
+// `rmrl_gts_engine_size_for` for a box configuration.
+//
+// # Safety
+// `config` NULL or valid for a read; `size` NULL or valid for a write.
+RmrlGtsStatus rmrl_gts_box_engine_size_for(const struct RmrlGtsBoxConfig *config, size_t *size);
+
+// `rmrl_gts_init` for a box configuration: an engine in caller memory of at
+// least `rmrl_gts_box_engine_size_for(config)` bytes.
+//
+// # Safety
+// As `rmrl_gts_init`.
+RmrlGtsStatus rmrl_gts_box_init(void *memory,
+                                size_t size,
+                                const struct RmrlGtsBoxConfig *config,
+                                struct RmrlGtsEngine **out);
+
+// `rmrl_gts_new` for a box configuration; release it with `rmrl_gts_free`.
+//
+// # Safety
+// `config` NULL or valid; `out` NULL or valid for a write of one pointer.
+RmrlGtsStatus rmrl_gts_box_new(const struct RmrlGtsBoxConfig *config, struct RmrlGtsEngine **out);
+
 // Releases an engine made by `rmrl_gts_new`. NULL and engines made by
 // `rmrl_gts_init` are ignored.
 //
@@ -267,7 +367,8 @@ void rmrl_gts_free(struct RmrlGtsEngine *engine);
 // Pointers NULL or valid.
 RmrlGtsStatus rmrl_gts_get_config(const struct RmrlGtsEngine *engine, struct RmrlGtsConfig *out);
 
-// Coordinates per task (1 or 2) and bins along x and y (ny = 1 in 1D).
+// Coordinates per task (1 to 3) and bins along x and y (ny = 1 in 1D). A
+// 3D box has bins along z too: `rmrl_gts_bins_per_axis` gives all three.
 //
 // # Safety
 // Pointers NULL or valid.
@@ -311,6 +412,26 @@ RmrlGtsStatus rmrl_gts_record(struct RmrlGtsEngine *engine,
 // # Safety
 // Pointers NULL or valid.
 RmrlGtsStatus rmrl_gts_regions(const struct RmrlGtsEngine *engine, struct RmrlGtsRegions *out);
+
+// The engine's configuration as a box (`rmrl_gts_box_new`'s input): every
+// engine has one, and it alone holds the interpolation. For the paper's
+// spaces it is their box (one-sided 1D: easy point τmin, scale 1; symmetric:
+// easy point 0), which builds the same engine, except for one-sided 1D with
+// τmin > 0 (a box with c = τmin is the same curriculum in exact arithmetic,
+// not to the bit; SPEC §9).
+//
+// # Safety
+// Pointers NULL or valid.
+RmrlGtsStatus rmrl_gts_get_box_config(const struct RmrlGtsEngine *engine,
+                                      struct RmrlGtsBoxConfig *out);
+
+// Coordinates per task (1 to 3) and bins along each of the
+// `RMRL_GTS_MAX_DIM` axes (1 past the dimension); the engine has their product.
+//
+// # Safety
+// `dim` NULL or valid for a write; `bins` NULL or valid for writes of
+// `RMRL_GTS_MAX_DIM` values.
+RmrlGtsStatus rmrl_gts_bins_per_axis(const struct RmrlGtsEngine *engine, size_t *dim, size_t *bins);
 
 // Each bin's centre difficulty d(centre).
 //

@@ -3,6 +3,7 @@
  * (rmrl_gts.h). Written by hand; tests/cpp/wrapper.cpp calls every member.
  *
  *   rmrl_gts::Engine engine(rmrl_gts::default_config());    // throws rmrl_gts::Error
+ *   // or any box of 1 to 3 axes: RmrlGtsBoxConfig box = rmrl_gts::default_box_config(); ...
  *   for (uint32_t epoch = 0; epoch < engine.config().n_epoch; ++epoch) {
  *       std::vector<double> tasks = engine.next_tasks(epoch);  // dim doubles a task
  *       std::vector<double> scores = train_and_score(tasks);   // one score a task
@@ -18,6 +19,7 @@
 #ifndef RMRL_GTS_HPP
 #define RMRL_GTS_HPP
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -75,14 +77,23 @@ inline RmrlGtsConfig default_config() {
   return config;
 }
 
+/* The same as a box (rmrl_gts_box_config_default): one axis [0, 3], easy point 0,
+ * scale 1, the natural spline; set dim, low, high, easy, scale, bin_width per axis. */
+inline RmrlGtsBoxConfig default_box_config() {
+  RmrlGtsBoxConfig config{};
+  detail::check(rmrl_gts_box_config_default(&config));
+  return config;
+}
+
 /* The library's version, e.g. "0.1.0"; RMRL_GTS_VERSION_STRING is the header's. */
 inline const char *version() noexcept { return rmrl_gts_version(); }
 
-/* Bins per axis and the task dimension. */
+/* Bins per axis (1 past the dimension) and the task dimension. */
 struct Shape {
   std::size_t dim;
   std::size_t bins_x;
   std::size_t bins_y;
+  std::size_t bins_z;
 };
 
 class Engine {
@@ -100,10 +111,22 @@ class Engine {
     detail::check(rmrl_gts_init(memory, size, &config, &engine_));
   }
 
+  /* The same three for a box configuration (SPEC §9). */
+  explicit Engine(const RmrlGtsBoxConfig &config) { detail::check(rmrl_gts_box_new(&config, &engine_)); }
+  Engine(const RmrlGtsBoxConfig &config, std::error_code &ec) noexcept { detail::check(rmrl_gts_box_new(&config, &engine_), ec); }
+  Engine(void *memory, std::size_t size, const RmrlGtsBoxConfig &config) : owned_(false) {
+    detail::check(rmrl_gts_box_init(memory, size, &config, &engine_));
+  }
+
   /* The bytes and the alignment of caller memory an engine of `config` needs. */
   static std::size_t size_for(const RmrlGtsConfig &config) {
     std::size_t size = 0;
     detail::check(rmrl_gts_engine_size_for(&config, &size));
+    return size;
+  }
+  static std::size_t size_for(const RmrlGtsBoxConfig &config) {
+    std::size_t size = 0;
+    detail::check(rmrl_gts_box_engine_size_for(&config, &size));
     return size;
   }
   static std::size_t alignment() noexcept { return rmrl_gts_engine_align(); }
@@ -126,15 +149,27 @@ class Engine {
   /* The C handle, for calls the wrapper does not cover; still owned by this Engine. */
   RmrlGtsEngine *handle() const noexcept { return engine_; }
 
+  /* The paper-space view of the configuration (space_kind RMRL_GTS_SPACE_BOX for a box). */
   RmrlGtsConfig config() const {
     RmrlGtsConfig out{};
     detail::check(rmrl_gts_get_config(engine_, &out));
     return out;
   }
 
+  /* The whole configuration as a box, with its interpolation: every engine has one. */
+  RmrlGtsBoxConfig box_config() const {
+    RmrlGtsBoxConfig out{};
+    detail::check(rmrl_gts_get_box_config(engine_, &out));
+    return out;
+  }
+
   Shape shape() const {
     Shape s{};
-    detail::check(rmrl_gts_shape(engine_, &s.dim, &s.bins_x, &s.bins_y));
+    std::array<std::size_t, RMRL_GTS_MAX_DIM> bins{};
+    detail::check(rmrl_gts_bins_per_axis(engine_, &s.dim, bins.data()));
+    s.bins_x = bins[0];
+    s.bins_y = bins[1];
+    s.bins_z = bins[2];
     return s;
   }
 
@@ -145,7 +180,7 @@ class Engine {
     return out;
   }
 
-  /* Epoch `epoch`'s tasks, `dim` doubles each (x then y in 2D). */
+  /* Epoch `epoch`'s tasks, `dim` doubles each (x, y, z in order). */
   std::vector<double> next_tasks(std::uint32_t epoch) {
     std::vector<double> tasks(static_cast<std::size_t>(RMRL_GTS_MAX_TASKS) * shape().dim);
     std::size_t count = 0;
@@ -174,7 +209,7 @@ class Engine {
   }
   void record(std::uint32_t epoch, const std::vector<double> &tasks, const std::vector<double> &scores, std::error_code &ec) noexcept {
     std::size_t dim = 0, bins_x = 0, bins_y = 0;
-    if (!detail::check(rmrl_gts_shape(engine_, &dim, &bins_x, &bins_y), ec)) return;
+    if (!detail::check(rmrl_gts_shape(engine_, &dim, &bins_x, &bins_y), ec)) return;  // dim of any box
     if (tasks.size() != scores.size() * dim) {
       ec = make_error_code(RMRL_GTS_ERR_LENGTH_MISMATCH);
       return;
@@ -189,7 +224,7 @@ class Engine {
     return out;
   }
 
-  /* Per-bin values, bin order iy·nx + ix. */
+  /* Per-bin values, bin order ix + nx·(iy + ny·iz). */
   std::vector<double> bin_difficulty() const { return per_bin(rmrl_gts_bin_difficulty); }
   std::vector<double> f() const { return per_bin(rmrl_gts_f); }
   std::vector<double> f_bar() const { return per_bin(rmrl_gts_f_bar); }
@@ -223,7 +258,7 @@ class Engine {
   }
   std::size_t bins() const {
     Shape s = shape();
-    return s.bins_x * s.bins_y;
+    return s.bins_x * s.bins_y * s.bins_z;
   }
   std::vector<double> per_bin(RmrlGtsStatus (*query)(const RmrlGtsEngine *, double *, std::size_t, std::size_t *)) const {
     std::vector<double> out(bins());

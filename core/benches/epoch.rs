@@ -37,7 +37,7 @@ struct Bench<const B: usize, const T: usize> {
 
 impl<const B: usize, const T: usize> Bench<B, T> {
     fn new(config: Config) -> Self {
-        let mut b = Bench { engine: Box::new(EngineOf::new(config).unwrap()), tasks: [[0.0; 2]; 40], scores: [0.0; 40] };
+        let mut b = Bench { engine: Box::new(EngineOf::new(config).unwrap()), tasks: [[0.0; 3]; 40], scores: [0.0; 40] };
         b.draw();
         for _ in 0..10 {
             b.epoch();

@@ -15,8 +15,8 @@ use heapless::Vec;
 ///
 /// `BINS` and `TASKS` are its capacities: the bins of the largest box it can
 /// hold and the most tasks per epoch. The state grows with them (about 36
-/// bytes per bin and 16 per task), so an engine sized to its problem is small:
-/// the paper's 1D setting (30 bins, 40 tasks) fits [`Engine1D`] in under 8 KB.
+/// bytes per bin and 24 per task), so an engine sized to its problem is small:
+/// the paper's 1D setting (30 bins, 40 tasks) fits `EngineOf<30, 40>` in under 3 KB.
 /// [`Engine`] holds every configuration. A config beyond the capacities is
 /// refused with [`Error::TooManyBins`] or [`Error::TaskCountOverCapacity`].
 #[derive(Clone, Debug, PartialEq)]
@@ -37,7 +37,7 @@ pub struct EngineOf<const BINS: usize, const TASKS: usize> {
 pub type Engine = EngineOf<MAX_BINS, MAX_TASKS>;
 
 /// An engine for any 1D configuration (at most 64 bins) with up to
-/// [`MAX_TASKS`] tasks per epoch, in under 8 KB.
+/// [`MAX_TASKS`] tasks per epoch, in under 9 KB.
 pub type Engine1D = EngineOf<{ crate::MAX_BINS_PER_AXIS }, MAX_TASKS>;
 
 /// The smallest configuration there is (one bin, one task): the state
@@ -67,7 +67,16 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
     /// bitwise copy is a valid engine.
     pub const PLACEHOLDER: Self = EngineOf {
         config: PLACEHOLDER_CONFIG,
-        space: Space { kind: SpaceKind::OneSided1D, lo: 0.0, hi: 0.1, width: 0.1, per_axis: 1 },
+        space: Space {
+            kind: SpaceKind::OneSided1D,
+            dim: 1,
+            lo: [0.0, 0.0, 0.0],
+            hi: [0.1, 0.0, 0.0],
+            width: [0.1, 0.0, 0.0],
+            easy: [0.0; 3],
+            scale: [1.0, 0.0, 0.0],
+            bins: [1; 3],
+        },
         rng: Pcg32::from_seed_u64(0),
         epoch: 0,
         awaiting_record: false,
@@ -90,9 +99,11 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
 
     /// Makes this engine a fresh one of `config`, in place: no engine-sized
     /// temporary, so it fits a small stack. A refused config changes nothing.
+    /// The engine keeps the config's canonical form ([`Config::canonical`]).
     pub fn reset(&mut self, config: Config) -> Result<(), Error> {
         let () = Self::CAPACITIES;
         Self::check_capacity(&config)?;
+        let config = config.canonical();
         let space = Space::new(&config);
         self.config = config;
         self.space = space;
@@ -100,7 +111,7 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         self.epoch = 0;
         self.awaiting_record = false;
         self.schedule = None;
-        self.table.reset(&space, config.weight_mode);
+        self.table.reset(&space, config.weight_mode, config.interpolation);
         self.tasks.clear();
         Ok(())
     }
@@ -193,7 +204,7 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         for (&bin, &score) in bins.iter().zip(scores) {
             self.table.add(mode, bin as usize, epoch, score);
         }
-        self.table.rebuild(&self.space, mode);
+        self.table.rebuild(&self.space, mode, self.config.interpolation);
         if epoch == 0 && self.config.strategy.restricts_regions() {
             self.schedule = Some(Schedule::from_epoch_zero(&self.space, tasks, scores));
         }
@@ -253,8 +264,8 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         let (weighting, total) = cover.masses.resolve(Weighting::Priority);
         out.fill(0.0);
         if total > 0.0 {
-            cover.sweep(|b, ix, iy| {
-                out[b] = cover.weight(weighting, &self.table.p, b, ix, iy) / total;
+            cover.sweep(|b, x, cell| {
+                out[b] = Cover::weight(weighting, &self.table.p, b, x, cell) / total;
                 true
             });
         }
@@ -314,14 +325,20 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
     }
 
     /// The parts of the box this epoch's draws can come from (SPEC §3's table):
-    /// T_easy and T_middle, whose symmetric 1D sides are two; or the whole box.
+    /// T_easy and T_middle, whose two sides of c are two parts in symmetric 1D
+    /// and 1D boxes; or the whole box.
     fn parts(&self) -> &'static [Part] {
         const REGIONS: [Part; 2] = [Part::Region(Region::Easy), Part::Region(Region::Middle)];
         const SIDES: [Part; 3] = [Part::Region(Region::Easy), Part::MiddleSide { positive: true }, Part::MiddleSide { positive: false }];
-        match (self.config.strategy.restricts_regions(), self.space.kind) {
+        let sided = match self.space.kind {
+            SpaceKind::Symmetric1D => true,
+            SpaceKind::Box => self.space.dim == 1,
+            SpaceKind::OneSided1D | SpaceKind::Symmetric2D => false,
+        };
+        match (self.config.strategy.restricts_regions(), sided) {
             (false, _) => &[Part::Whole],
-            (true, SpaceKind::Symmetric1D) => &SIDES,
-            (true, _) => &REGIONS,
+            (true, true) => &SIDES,
+            (true, false) => &REGIONS,
         }
     }
 
@@ -354,8 +371,9 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
                 }
                 let weighting = if approach2 { Weighting::Priority } else { Weighting::Area };
                 let middle = &mut pools[easy_quota..];
-                // Symmetric 1D: T_middle's draws split equally between the sides of 0, an odd
-                // one out to a side chosen by a fair coin, an empty side's share to the other.
+                // Symmetric 1D and 1D boxes: T_middle's draws split equally between the sides
+                // of c, an odd one out to a side chosen by a fair coin, an empty side's share
+                // to the other.
                 let q = middle.len();
                 let on_positive = match (sides, positive, negative) {
                     (false, _, _) | (true, true, false) => q,

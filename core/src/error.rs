@@ -36,8 +36,8 @@ macro_rules! errors {
 }
 
 errors! {
-    /// The space kind is not one of the three the engine knows.
-    InvalidSpaceKind => "invalid_space_kind", c"space kind must be one_sided_1d, symmetric_1d or symmetric_2d",
+    /// The space kind is not one of the four the engine knows.
+    InvalidSpaceKind => "invalid_space_kind", c"space kind must be one_sided_1d, symmetric_1d, symmetric_2d or box",
     /// The strategy is not one of `uniform`, `approach1`, `approach2`, `rmrl_gts`.
     InvalidStrategy => "invalid_strategy", c"strategy must be uniform, approach1, approach2 or rmrl_gts",
     /// The weighting mode is not `paper` or `weighted_mean`.
@@ -91,6 +91,12 @@ errors! {
     /// `next_tasks` for epoch `u32::MAX`: epochs run from 0 to 4294967294, so the
     /// epoch counter never wraps.
     EpochsExhausted => "epochs_exhausted", c"epochs run from 0 to 4294967294: the epoch counter is at its end",
+    /// The interpolation is not `natural_spline`, `pchip` or `linear`.
+    InvalidInterpolation => "invalid_interpolation", c"interpolation must be natural_spline, pchip or linear",
+    /// A box's dimension is not 1, 2 or 3, or an axis past it is not all 0.
+    InvalidDimension => "invalid_dimension", c"a box has 1, 2 or 3 axes, and the fields of the axes past them are 0",
+    /// A box's easy point lies outside it on some axis, or a scale is not in [1e-60, 1e100].
+    InvalidEasyPoint => "invalid_easy_point", c"the easy point must lie in the box and every scale in [1e-60, 1e100]",
 }
 
 impl Error {

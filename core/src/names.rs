@@ -3,7 +3,7 @@
 //! command line, the Python package, the tests. A C caller uses the integer
 //! codes instead (`from_code`), which are the variants' discriminants.
 
-use crate::{Error, Region, SpaceKind, Strategy, WeightMode};
+use crate::{Error, Interpolation, Region, SpaceKind, Strategy, WeightMode};
 
 /// A field-less enum whose values have stable snake-case names.
 pub trait Named: Sized + Copy + PartialEq + 'static {
@@ -48,6 +48,13 @@ name_table!(SpaceKind, Error::InvalidSpaceKind, [
     OneSided1D => "one_sided_1d", "[tau_min, tau_max] with 0 <= tau_min; difficulty tau (velocity tasks)";
     Symmetric1D => "symmetric_1d", "[-tau_max, tau_max]; difficulty |tau|";
     Symmetric2D => "symmetric_2d", "[-L, L]^2; difficulty max(|x|, |y|) (2D navigation)";
+    Box => "box", "any box of 1 to 3 axes; difficulty max_i |x_i - c_i| / s_i from an easy point c";
+]);
+
+name_table!(Interpolation, Error::InvalidInterpolation, [
+    NaturalSpline => "natural_spline", "the paper's natural cubic spline between sampled bins (may overshoot)";
+    Pchip => "pchip", "Fritsch-Carlson monotone cubic: never outside its neighbouring sampled values";
+    Linear => "linear", "straight lines between sampled bins";
 ]);
 
 name_table!(Strategy, Error::InvalidStrategy, [
@@ -106,6 +113,7 @@ mod tests {
         round_trip::<Strategy>();
         round_trip::<WeightMode>();
         round_trip::<Region>();
+        round_trip::<Interpolation>();
     }
 
     #[test]
@@ -123,6 +131,12 @@ mod tests {
         for (code, w) in WeightMode::ALL.iter().enumerate() {
             assert_eq!(WeightMode::from_code(code as i32), Ok(*w));
         }
+        for (code, m) in Interpolation::ALL.iter().enumerate() {
+            assert_eq!(Interpolation::from_code(code as i32), Ok(*m));
+            assert_eq!(m.code(), code as i32);
+        }
+        assert_eq!(Interpolation::from_name("pchip"), Ok(Interpolation::Pchip));
+        assert_eq!(SpaceKind::from_name("box"), Ok(SpaceKind::Box));
         assert_eq!(SpaceKind::from_name("symmetric_2d"), Ok(SpaceKind::Symmetric2D));
         assert_eq!(WeightMode::from_name("weighted_mean"), Ok(WeightMode::WeightedMean));
         assert_eq!(Region::selection_from_name("all"), Ok(None));

@@ -14,7 +14,7 @@
 use crate::rng::{Pcg32, UNIT};
 use crate::schedule::{Region, Regions};
 use crate::space::Space;
-use crate::{MAX_BINS, MAX_BINS_PER_AXIS, MAX_TASKS, Point, SpaceKind};
+use crate::{MAX_BINS, MAX_BINS_PER_AXIS, MAX_DIM, MAX_TASKS, Point, SpaceKind};
 
 /// A part of the box named by the regions in force.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,12 +27,12 @@ pub(crate) enum Part {
     },
 }
 
-/// The pool's set: every used axis inside `outer`, and not every used axis
-/// inside `inner`. `inner` lies within `outer` and may be empty (length ≤ 0).
+/// The pool's set: inside `outer` on every used axis, and not inside `inner`
+/// on every used axis. Each `inner[i]` lies within `outer[i]` and may be empty (length ≤ 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Shape {
-    outer: (f64, f64),
-    inner: (f64, f64),
+    outer: [(f64, f64); MAX_DIM],
+    inner: [(f64, f64); MAX_DIM],
 }
 
 /// The intersection of two closed intervals; empty when its end ≤ its start.
@@ -47,7 +47,7 @@ fn length((a, b): (f64, f64)) -> f64 {
 impl Shape {
     /// The set of `part` under `regions`, clipped to the box.
     pub(crate) fn of(space: &Space, regions: Regions, part: Part) -> Shape {
-        let (d_min, _) = space.difficulty_range();
+        let (d_min, d_max) = space.difficulty_range();
         let ((d_lo, d_hi), side) = match part {
             Part::Whole => ((d_min, f64::INFINITY), None),
             Part::Region(Region::Easy) => ((d_min, regions.m1), None),
@@ -55,22 +55,41 @@ impl Shape {
             Part::Region(Region::Difficult) => ((regions.m2, f64::INFINITY), None),
             Part::MiddleSide { positive } => ((regions.m1, regions.m2), Some(positive)),
         };
-        // d ≥ d_lo is "not inside the inner box"; d < d_hi "inside the outer one". Once
-        // m2 ≥ d_max the outer box is the whole box: T_middle takes d_max (SPEC §4).
-        let (outer, inner) = match space.kind {
-            SpaceKind::OneSided1D => ((space.lo, d_hi.min(space.hi)), (space.lo, d_lo.min(space.hi))),
-            SpaceKind::Symmetric1D | SpaceKind::Symmetric2D => {
-                let (h, a) = (d_hi.min(space.hi), d_lo.min(space.hi));
-                ((-h, h), (-a, a))
-            }
-        };
+        // 1D sides: τ ≥ c and τ < c (the sides of 0 in symmetric 1D).
+        let c = space.easy[0];
         let half = match side {
             None => (f64::NEG_INFINITY, f64::INFINITY),
-            Some(true) => (0.0, f64::INFINITY),
-            Some(false) => (f64::NEG_INFINITY, 0.0),
+            Some(true) => (c, f64::INFINITY),
+            Some(false) => (f64::NEG_INFINITY, c),
         };
-        let outer = clip(outer, half);
-        Shape { outer, inner: clip(clip(inner, half), outer) }
+        let mut shape = Shape { outer: [(0.0, 0.0); MAX_DIM], inner: [(0.0, 0.0); MAX_DIM] };
+        for i in 0..space.dim {
+            let (lo, hi) = (space.lo[i], space.hi[i]);
+            // d ≥ d_lo is "not inside the inner box"; d < d_hi "inside the outer one". Once
+            // m2 ≥ d_max the outer box is the whole box: T_middle takes d_max (SPEC §4).
+            let (outer, inner) = match space.kind {
+                SpaceKind::OneSided1D => ((lo, d_hi.min(hi)), (lo, d_lo.min(hi))),
+                SpaceKind::Symmetric1D | SpaceKind::Symmetric2D => {
+                    let (h, a) = (d_hi.min(hi), d_lo.min(hi));
+                    ((-h, h), (-a, a))
+                }
+                // B(c, r·s) ∩ box, the whole box from r = d_max on, where c + d_max·s may
+                // round to just below the box's end (SPEC §9).
+                SpaceKind::Box => {
+                    let ball = |r: f64| {
+                        if r >= d_max {
+                            (lo, hi)
+                        } else {
+                            clip((space.easy[i] - r * space.scale[i], space.easy[i] + r * space.scale[i]), (lo, hi))
+                        }
+                    };
+                    (ball(d_hi), ball(d_lo))
+                }
+            };
+            let outer = clip(outer, half);
+            (shape.outer[i], shape.inner[i]) = (outer, clip(clip(inner, half), outer));
+        }
+        shape
     }
 }
 
@@ -137,41 +156,72 @@ impl DrawKey {
 const _: () = assert!(MAX_TASKS <= 1 << DrawKey::SLOT_BITS, "every slot fits the key's slot field");
 const _: () = assert!(MAX_BINS <= u16::MAX as usize + 1, "bin indices fit in u16");
 
+/// Axis bins a cover holds in all: Σ n_i over the axes of a box of at most
+/// [`MAX_BINS`] bins with at most [`MAX_BINS_PER_AXIS`] per axis is at most 64 + 64 + 1.
+const AXIS_SLOTS: usize = 2 * MAX_BINS_PER_AXIS + 1;
+
 /// A shape laid over the bins: per axis bin, the length of its part inside
 /// the outer and the inner interval and those lengths over the bin's extent.
-/// 2D uses the same entries for y (a square box, square shells); 1D has no y.
 #[derive(Clone, Debug)]
 pub(crate) struct Cover {
     /// The pool's totals under the p it was laid with.
     pub(crate) masses: Masses,
     shape: Shape,
-    two_d: bool,
-    nx: usize,
-    axis: [AxisCover; MAX_BINS_PER_AXIS],
-    /// The axis bins `first..end` meet the outer interval; no other bin is in the pool.
-    first: usize,
-    end: usize,
+    dim: usize,
+    /// Bins along each axis (1 past the dimension).
+    bins: [usize; MAX_DIM],
+    /// Axis i's bins are `axis[offset[i]..offset[i] + bins[i]]`.
+    offset: [usize; MAX_DIM],
+    axis: [AxisCover; AXIS_SLOTS],
+    /// Along axis i, the bins `first[i]..end[i]` meet the outer interval; no other bin is in the pool.
+    first: [usize; MAX_DIM],
+    end: [usize; MAX_DIM],
 }
 
-/// One axis bin's share of a shape's outer and inner interval.
+/// One axis bin's share of a shape's outer and inner interval; for several
+/// axes (a [`Cell`] of axes 1 and 2), the products of their shares.
 #[derive(Clone, Copy, Debug, Default)]
-struct AxisCover {
+pub(crate) struct AxisCover {
     outer_len: f64,
     inner_len: f64,
     outer_frac: f64,
     inner_frac: f64,
 }
 
+/// The products of axes 1 and 2's shares for one (iy, iz): with axis 0's,
+/// a bin's measure x.outer·c.outer − x.inner·c.inner. An unused axis shares 1
+/// in everything, and ·1 is exact, so 1D and 2D bins get the bits of their
+/// own formulas (x.outer − x.inner, x.outer·y.outer − x.inner·y.inner).
+pub(crate) type Cell = AxisCover;
+
+impl AxisCover {
+    /// An unused axis: all of it is inside both intervals.
+    const ONE: AxisCover = AxisCover { outer_len: 1.0, inner_len: 1.0, outer_frac: 1.0, inner_frac: 1.0 };
+
+    fn times(&self, o: &AxisCover) -> AxisCover {
+        AxisCover {
+            outer_len: self.outer_len * o.outer_len,
+            inner_len: self.inner_len * o.inner_len,
+            outer_frac: self.outer_frac * o.outer_frac,
+            inner_frac: self.inner_frac * o.inner_frac,
+        }
+    }
+}
+
+// Σ n_i ≤ 64 + 64 + 1 for n_i ≤ 64 and Π n_i ≤ 4096: the largest sum puts two axes at 64.
+const _: () = assert!(MAX_BINS == MAX_BINS_PER_AXIS * MAX_BINS_PER_AXIS && MAX_DIM == 3, "AXIS_SLOTS assumes these capacities");
+
 impl Cover {
     /// A cover of nothing, to be laid over a shape.
     pub(crate) const EMPTY: Cover = Cover {
         masses: Masses { area: 0.0, priority: 0.0 },
-        shape: Shape { outer: (0.0, 0.0), inner: (0.0, 0.0) },
-        two_d: false,
-        nx: 0,
-        axis: [AxisCover { outer_len: 0.0, inner_len: 0.0, outer_frac: 0.0, inner_frac: 0.0 }; MAX_BINS_PER_AXIS],
-        first: 0,
-        end: 0,
+        shape: Shape { outer: [(0.0, 0.0); MAX_DIM], inner: [(0.0, 0.0); MAX_DIM] },
+        dim: 1,
+        bins: [1; MAX_DIM],
+        offset: [0; MAX_DIM],
+        axis: [AxisCover { outer_len: 0.0, inner_len: 0.0, outer_frac: 0.0, inner_frac: 0.0 }; AXIS_SLOTS],
+        first: [0; MAX_DIM],
+        end: [0; MAX_DIM],
     };
 
     /// The cover of `shape`, with its masses under `p`.
@@ -183,67 +233,107 @@ impl Cover {
     }
 
     /// Lays this cover, fresh from [`Cover::EMPTY`], over `shape`, in place
-    /// (covers are 2 KB: they are not moved around), with its masses under `p`.
+    /// (covers are 4 KB: they are not moved around), with its masses under `p`.
     /// Only the axis bins that meet the shape are written; the rest stay empty.
     pub(crate) fn lay(&mut self, space: &Space, shape: Shape, p: &[f64]) {
-        let (nx, _) = space.shape();
-        debug_assert!(self.end == 0 && self.axis.iter().all(|a| a.outer_len == 0.0), "lay needs an empty cover");
-        (self.shape, self.two_d, self.nx, self.first, self.end) = (shape, space.dim() == 2, nx, nx, 0);
-        let cover = self;
-        // Bins before the one holding the outer start, less one for its edge rule,
-        // end before the interval and are never read: start the scan there.
-        let start = space.axis_bin(shape.outer.0.max(space.lo)).saturating_sub(1);
-        for k in start..nx {
-            let bin = space.axis_interval(k);
-            let outer = length(clip(bin, shape.outer));
-            if outer == 0.0 {
-                if cover.end > 0 {
-                    break;
-                }
+        debug_assert!(self.end == [0; MAX_DIM] && self.axis.iter().all(|a| a.outer_len == 0.0), "lay needs an empty cover");
+        debug_assert!(space.bin_count() <= MAX_BINS);
+        (self.shape, self.dim, self.bins) = (shape, space.dim, space.bins);
+        let mut at = 0;
+        for i in 0..MAX_DIM {
+            self.offset[i] = at;
+            at += self.bins[i];
+            if i >= space.dim {
+                // An unused axis: its one bin, wholly inside both intervals.
+                (self.first[i], self.end[i]) = (0, 1);
+                self.axis[at - 1] = AxisCover::ONE;
                 continue;
             }
-            let (inner, extent) = (length(clip(bin, shape.inner)), bin.1 - bin.0);
-            cover.axis[k] =
-                AxisCover { outer_len: outer, inner_len: inner, outer_frac: fraction(outer, extent), inner_frac: fraction(inner, extent) };
-            cover.first = cover.first.min(k);
-            cover.end = k + 1;
+            let n = self.bins[i];
+            (self.first[i], self.end[i]) = (n, 0);
+            let outer_i = shape.outer[i];
+            // Bins before the one holding the outer start, less one for its edge rule,
+            // end before the interval and are never read: start the scan there.
+            let start = space.axis_bin(i, outer_i.0.max(space.lo[i])).saturating_sub(1);
+            for k in start..n {
+                let bin = space.axis_interval(i, k);
+                let outer = length(clip(bin, outer_i));
+                if outer == 0.0 {
+                    if self.end[i] > 0 {
+                        break;
+                    }
+                    continue;
+                }
+                let (inner, extent) = (length(clip(bin, shape.inner[i])), bin.1 - bin.0);
+                self.axis[self.offset[i] + k] = AxisCover {
+                    outer_len: outer,
+                    inner_len: inner,
+                    outer_frac: fraction(outer, extent),
+                    inner_frac: fraction(inner, extent),
+                };
+                self.first[i] = self.first[i].min(k);
+                self.end[i] = k + 1;
+            }
         }
-        cover.masses = cover.sum_masses(p);
+        debug_assert!(at <= AXIS_SLOTS);
+        self.masses = self.sum_masses(p);
     }
 
-    /// |b ∩ pool| for bin (ix, iy). Rounding is monotone and inner ⊂ outer, so
-    /// the difference is never below 0; a bin wholly inside the inner box gets exactly 0.
     #[inline]
-    fn measure(&self, ix: usize, iy: usize) -> f64 {
-        let (x, y) = (&self.axis[ix], &self.axis[iy]);
-        if self.two_d { x.outer_len * y.outer_len - x.inner_len * y.inner_len } else { x.outer_len - x.inner_len }
+    fn at(&self, i: usize, k: usize) -> &AxisCover {
+        &self.axis[self.offset[i] + k]
+    }
+
+    /// |b ∩ pool| for the bin of axis-0 share `x` in `cell`. Rounding is monotone and
+    /// inner ⊂ outer, so the difference is never below 0; a bin wholly inside the
+    /// inner box gets exactly 0.
+    #[inline]
+    fn measure(x: &AxisCover, cell: &Cell) -> f64 {
+        x.outer_len * cell.outer_len - x.inner_len * cell.inner_len
     }
 
     /// |b ∩ pool| / |b|.
     #[inline]
-    fn fraction(&self, ix: usize, iy: usize) -> f64 {
-        let (x, y) = (&self.axis[ix], &self.axis[iy]);
-        if self.two_d { x.outer_frac * y.outer_frac - x.inner_frac * y.inner_frac } else { x.outer_frac - x.inner_frac }
+    fn fraction(x: &AxisCover, cell: &Cell) -> f64 {
+        x.outer_frac * cell.outer_frac - x.inner_frac * cell.inner_frac
     }
 
-    /// Bin b = (ix, iy)'s weight·|b ∩ pool|: its share of a draw before normalisation.
+    /// Bin b (axis-0 share `x` in `cell`)'s weight·|b ∩ pool|: its share of a draw before normalisation.
     #[inline]
-    pub(crate) fn weight(&self, weighting: Weighting, p: &[f64], b: usize, ix: usize, iy: usize) -> f64 {
+    pub(crate) fn weight(weighting: Weighting, p: &[f64], b: usize, x: &AxisCover, cell: &Cell) -> f64 {
         match weighting {
-            Weighting::Area => self.measure(ix, iy),
-            Weighting::Priority => p[b] * self.fraction(ix, iy),
+            Weighting::Area => Self::measure(x, cell),
+            Weighting::Priority => p[b] * Self::fraction(x, cell),
         }
     }
 
-    /// Calls `visit(b, ix, iy)` on every bin that meets the outer box, row by
-    /// row, until it returns false.
+    /// |b ∩ pool| for bin `k` (per-axis indices), for tests.
+    #[cfg(test)]
+    fn measure_at(&self, k: [usize; MAX_DIM]) -> f64 {
+        Self::measure(self.at(0, k[0]), &self.at(1, k[1]).times(self.at(2, k[2])))
+    }
+
+    /// |b ∩ pool| / |b| for bin `k`, for tests.
+    #[cfg(test)]
+    fn fraction_at(&self, k: [usize; MAX_DIM]) -> f64 {
+        Self::fraction(self.at(0, k[0]), &self.at(1, k[1]).times(self.at(2, k[2])))
+    }
+
+    /// Calls `visit(b, x, cell)` on every bin that meets the outer box, axis 0
+    /// fastest (row by row in 2D), until it returns false.
     #[inline]
-    pub(crate) fn sweep(&self, mut visit: impl FnMut(usize, usize, usize) -> bool) {
-        let rows = if self.two_d { self.first..self.end } else { 0..1 };
-        for iy in rows {
-            for ix in self.first..self.end {
-                if !visit(iy * self.nx + ix, ix, iy) {
-                    return;
+    pub(crate) fn sweep(&self, mut visit: impl FnMut(usize, &AxisCover, &Cell) -> bool) {
+        let [nx, ny, _] = self.bins;
+        let row = &self.axis[self.offset[0]..self.offset[0] + nx];
+        for iz in self.first[2]..self.end[2] {
+            let z = self.at(2, iz);
+            for iy in self.first[1]..self.end[1] {
+                let cell = self.at(1, iy).times(z);
+                let start = nx * (iy + ny * iz);
+                for (ix, x) in row.iter().enumerate().take(self.end[0]).skip(self.first[0]) {
+                    if !visit(start + ix, x, &cell) {
+                        return;
+                    }
                 }
             }
         }
@@ -252,9 +342,9 @@ impl Cover {
     /// Both totals, from one sweep in the order the draws sum them.
     fn sum_masses(&self, p: &[f64]) -> Masses {
         let mut m = Masses { area: 0.0, priority: 0.0 };
-        self.sweep(|b, ix, iy| {
-            m.area += self.weight(Weighting::Area, p, b, ix, iy);
-            m.priority += self.weight(Weighting::Priority, p, b, ix, iy);
+        self.sweep(|b, x, cell| {
+            m.area += Self::weight(Weighting::Area, p, b, x, cell);
+            m.priority += Self::weight(Weighting::Priority, p, b, x, cell);
             true
         });
         m
@@ -265,8 +355,8 @@ impl Cover {
     pub(crate) fn choose_bins(&self, (weighting, total): (Weighting, f64), p: &[f64], keys: &[DrawKey], bins: &mut [u16]) {
         let (unit, slot) = (DrawKey::unit, DrawKey::slot);
         let (mut cumulative, mut next, mut last) = (0.0, 0, None);
-        self.sweep(|b, ix, iy| {
-            let w = self.weight(weighting, p, b, ix, iy);
+        self.sweep(|b, x, cell| {
+            let w = Self::weight(weighting, p, b, x, cell);
             if w > 0.0 {
                 cumulative += w;
                 last = Some(b as u16);
@@ -297,37 +387,38 @@ impl Cover {
         keys: impl Iterator<Item = &'k DrawKey>,
         bins: &mut [u16],
     ) {
-        debug_assert!(!self.two_d);
+        debug_assert!(self.dim == 1);
         let mut cumulative = [0.0; MAX_BINS_PER_AXIS];
         let (mut sum, mut last) = (0.0, None);
-        for k in self.first..self.end {
-            let w = self.weight(weighting, p, k, k, 0);
+        let (first, end) = (self.first[0], self.end[0]);
+        for k in first..end {
+            let w = Self::weight(weighting, p, k, self.at(0, k), &Cell::ONE);
             // The sweep's sum skips w = 0; adding +0 to a sum ≥ 0 changes no bit either.
             sum += w;
-            cumulative[k - self.first] = sum;
+            cumulative[k - first] = sum;
             if w > 0.0 {
                 last = Some(k as u16);
             }
         }
-        let cumulative = &cumulative[..self.end.saturating_sub(self.first)];
+        let cumulative = &cumulative[..end.saturating_sub(first)];
         for &key in keys {
             let target = key.unit() * total;
             let below = cumulative.iter().map(|&c| usize::from(c <= target)).sum::<usize>();
             // Rounding can leave a draw at the very top of the range: it belongs to the last bin.
-            bins[key.slot()] = if below < cumulative.len() { (self.first + below) as u16 } else { last.unwrap_or(0) };
+            bins[key.slot()] = if below < cumulative.len() { (first + below) as u16 } else { last.unwrap_or(0) };
         }
     }
 
     /// A point uniform in bin b ∩ pool: b ∩ outer box minus b ∩ inner box,
-    /// split into at most four disjoint rectangles (1D: two intervals) and
-    /// drawn from by measure. Consumes one unit for the piece when more than
-    /// one has measure, then one per axis.
+    /// split into at most 2·dim disjoint boxes (slabs axis by axis, lower then
+    /// upper: in 2D four rectangles, in 1D two intervals) and drawn from by
+    /// measure. Consumes one unit for the piece when more than one has
+    /// measure, then one per axis.
     pub(crate) fn point_in(&self, space: &Space, b: usize, rng: &mut Pcg32) -> Point {
-        let (ix, iy) = if self.two_d { space.split(b) } else { (b, 0) };
-        let outer = self.shape.outer;
-        let a_x = clip(space.axis_interval(ix), outer);
-        let c_x = clip(a_x, self.shape.inner);
-        if !self.two_d {
+        let dim = self.dim;
+        if dim == 1 {
+            let a_x = clip(space.axis_interval(0, b), self.shape.outer[0]);
+            let c_x = clip(a_x, self.shape.inner[0]);
             // b ∩ pool is a_x less c_x: one interval, or two when c_x lies inside it.
             let piece = if c_x.1 <= c_x.0 {
                 a_x
@@ -339,35 +430,54 @@ impl Cover {
                     (false, _) => right,
                 }
             };
-            return [open_draw(piece, rng), 0.0];
+            return [open_draw(piece, rng), 0.0, 0.0];
         }
-        let a_y = clip(space.axis_interval(iy), outer);
-        let c_y = clip(a_y, self.shape.inner);
-        let chosen = if length(c_x) == 0.0 || length(c_y) == 0.0 {
-            (a_x, a_y)
+        let k = space.split(b);
+        let (mut a, mut c) = ([(0.0, 0.0); MAX_DIM], [(0.0, 0.0); MAX_DIM]);
+        for i in 0..dim {
+            a[i] = clip(space.axis_interval(i, k[i]), self.shape.outer[i]);
+            c[i] = clip(a[i], self.shape.inner[i]);
+        }
+        let chosen = if (0..dim).any(|i| length(c[i]) == 0.0) {
+            a
         } else {
-            let pieces = [((a_x.0, c_x.0), a_y), ((c_x.1, a_x.1), a_y), (c_x, (a_y.0, c_y.0)), (c_x, (c_y.1, a_y.1))];
-            let area = |(x, y): ((f64, f64), (f64, f64))| length(x) * length(y);
-            let (mut chosen, mut total, mut with_measure) = (pieces[0], 0.0, 0);
-            for &piece in &pieces {
-                if area(piece) > 0.0 {
-                    (chosen, total, with_measure) = (piece, total + area(piece), with_measure + 1);
+            // Slab `2i` lies below the inner box along axis i, `2i + 1` above; along the
+            // axes before i it is the inner box's, along those after it the bin's.
+            let piece = |j: usize| {
+                let i = j / 2;
+                let mut p = a;
+                p[..i].copy_from_slice(&c[..i]);
+                p[i] = if j.is_multiple_of(2) { (a[i].0, c[i].0) } else { (c[i].1, a[i].1) };
+                p
+            };
+            // 1·l0·l1 = l0·l1 to the bit: the 2D areas of the paper's spaces.
+            let volume = |p: &[(f64, f64); MAX_DIM]| p[..dim].iter().fold(1.0, |v, &x| v * length(x));
+            let (mut chosen, mut total, mut with_measure) = (piece(0), 0.0, 0);
+            for j in 0..2 * dim {
+                let p = piece(j);
+                if volume(&p) > 0.0 {
+                    (chosen, total, with_measure) = (p, total + volume(&p), with_measure + 1);
                 }
             }
             if with_measure > 1 {
                 let target = rng.next_unit() * total;
                 let mut cumulative = 0.0;
-                for &piece in &pieces {
-                    cumulative += area(piece);
-                    if area(piece) > 0.0 && target < cumulative {
-                        chosen = piece;
+                for j in 0..2 * dim {
+                    let p = piece(j);
+                    cumulative += volume(&p);
+                    if volume(&p) > 0.0 && target < cumulative {
+                        chosen = p;
                         break;
                     }
                 }
             }
             chosen
         };
-        [open_draw(chosen.0, rng), open_draw(chosen.1, rng)]
+        let mut point = [0.0; MAX_DIM];
+        for (x, &piece) in point[..dim].iter_mut().zip(&chosen[..dim]) {
+            *x = open_draw(piece, rng);
+        }
+        point
     }
 }
 
@@ -418,10 +528,10 @@ mod tests {
         // [0.4, 0.425) × [0, 0.1): 0.0025. Corner bin (9, 9): [0.4, 0.425)²: 0.000625.
         let space = Space::new(&Config::paper_navigation(0.5));
         let cover = Cover::new(&space, Shape::of(&space, regions(0.4, 0.425, 0.5), Part::Region(Region::Middle)), &[0.01; 100]);
-        assert!((cover.measure(9, 5) - 0.0025).abs() < 1e-15);
-        assert!((cover.measure(9, 9) - 0.025 * 0.025).abs() < 1e-15);
-        assert_eq!(cover.measure(5, 5), 0.0);
-        assert_eq!(cover.measure(8, 5), 0.0);
+        assert!((cover.measure_at([9, 5, 0]) - 0.0025).abs() < 1e-15);
+        assert!((cover.measure_at([9, 9, 0]) - 0.025 * 0.025).abs() < 1e-15);
+        assert_eq!(cover.measure_at([5, 5, 0]), 0.0);
+        assert_eq!(cover.measure_at([8, 5, 0]), 0.0);
         // Total: the shell's area 4·(0.425² − 0.4²) = 0.0825.
         let m = cover.masses;
         assert!((m.area - 0.0825).abs() < 1e-14, "{}", m.area);
@@ -434,12 +544,12 @@ mod tests {
         // [0, 3], T_middle = [2.9, 2.925): all of it in bin 29, a quarter of the bin.
         let space = Space::new(&Config::paper_velocity());
         let cover = Cover::new(&space, Shape::of(&space, regions(2.9, 2.925, 3.0), Part::Region(Region::Middle)), &[0.0; 30]);
-        assert_eq!((cover.first, cover.end), (0, 30));
-        assert!((cover.measure(29, 0) - 0.025).abs() < 1e-15);
-        assert!((cover.fraction(29, 0) - 0.25).abs() < 1e-12);
+        assert_eq!((cover.first[0], cover.end[0]), (0, 30));
+        assert!((cover.measure_at([29, 0, 0]) - 0.025).abs() < 1e-15);
+        assert!((cover.fraction_at([29, 0, 0]) - 0.25).abs() < 1e-12);
         // Bin 28 ends at 0 + 29·0.1 = 2.9000000000000004, so it holds a 4e-16 sliver of [2.9, 2.925).
-        assert!((0..28).all(|k| cover.measure(k, 0) == 0.0));
-        assert!(cover.measure(28, 0) < 1e-15);
+        assert!((0..28).all(|k| cover.measure_at([k, 0, 0]) == 0.0));
+        assert!(cover.measure_at([28, 0, 0]) < 1e-15);
     }
 
     #[test]
@@ -531,7 +641,7 @@ mod tests {
         let cover = Cover::new(&space, shape, &[0.01; 100]);
         let mut rng = Pcg32::from_seed_u64(3);
         for b in 0..100 {
-            if cover.measure(b % 10, b / 10) == 0.0 {
+            if cover.measure_at([b % 10, b / 10, 0]) == 0.0 {
                 continue;
             }
             for _ in 0..200 {

@@ -1,8 +1,8 @@
 //! Approach II: epoch-weighted bin scores, their spline fill, f̄ and p (SPEC §5).
 
 use crate::space::Space;
-use crate::spline::{Knots, fill_line};
-use crate::{MAX_BINS_PER_AXIS, WeightMode};
+use crate::spline::{Interpolation, Knots};
+use crate::{MAX_BINS, MAX_BINS_PER_AXIS, WeightMode};
 
 /// Per-bin accumulators (the state) and what is derived from them (f and p;
 /// f̄ is computed from f when asked, see [`normalised`]), for up to `BINS` bins.
@@ -23,7 +23,7 @@ impl<const BINS: usize> ScoreTable<BINS> {
     #[cfg(test)]
     pub(crate) fn new(space: &Space, mode: WeightMode) -> Self {
         let mut table = ScoreTable::EMPTY;
-        table.rebuild(space, mode);
+        table.rebuild(space, mode, Interpolation::NaturalSpline);
         table
     }
 
@@ -33,12 +33,12 @@ impl<const BINS: usize> ScoreTable<BINS> {
 
     /// The accumulators of every bin from `bins` (sum, weight, count), in
     /// place, then f, f̄ and p rebuilt. Bins past the space are zeroed.
-    pub(crate) fn load(&mut self, space: &Space, mode: WeightMode, bins: impl Iterator<Item = (f64, f64, u32)>) {
+    pub(crate) fn load(&mut self, space: &Space, mode: WeightMode, fill: Interpolation, bins: impl Iterator<Item = (f64, f64, u32)>) {
         self.reset_accumulators();
         for (b, (sum, total, count)) in bins.enumerate() {
             (self.weighted_sums[b], self.weight_totals[b], self.counts[b]) = (sum, total, count);
         }
-        self.rebuild(space, mode);
+        self.rebuild(space, mode, fill);
     }
 
     fn reset_accumulators(&mut self) {
@@ -62,9 +62,9 @@ impl<const BINS: usize> ScoreTable<BINS> {
     }
 
     /// Back to no records, in place (no table-sized temporary).
-    pub(crate) fn reset(&mut self, space: &Space, mode: WeightMode) {
+    pub(crate) fn reset(&mut self, space: &Space, mode: WeightMode, fill: Interpolation) {
         self.reset_accumulators();
-        self.rebuild(space, mode);
+        self.rebuild(space, mode, fill);
     }
 
     /// Adds one record of `score` made at `epoch` to bin `b`.
@@ -75,8 +75,8 @@ impl<const BINS: usize> ScoreTable<BINS> {
         self.counts[b] += 1;
     }
 
-    /// Recomputes f and p from the accumulators.
-    pub(crate) fn rebuild(&mut self, space: &Space, mode: WeightMode) {
+    /// Recomputes f and p from the accumulators, filling bins without records with `fill_mode`.
+    pub(crate) fn rebuild(&mut self, space: &Space, mode: WeightMode, fill_mode: Interpolation) {
         let n = space.bin_count();
         for b in 0..n {
             self.f[b] = match (self.counts[b] > 0, mode) {
@@ -85,7 +85,7 @@ impl<const BINS: usize> ScoreTable<BINS> {
                 (true, WeightMode::WeightedMean) => self.weighted_sums[b] / self.weight_totals[b],
             };
         }
-        fill(space, &mut self.f[..n], &self.counts[..n]);
+        fill(space, fill_mode, &mut self.f[..n], &self.counts[..n]);
         self.normalise(n);
     }
 
@@ -128,39 +128,59 @@ fn epoch_weight(mode: WeightMode, epoch: u32) -> f64 {
     }
 }
 
-/// Spline fill of the bins without records: along the line in 1D; in 2D along
-/// each row that holds a recorded bin, then along each column for what is still empty.
-fn fill(space: &Space, f: &mut [f64], counts: &[u32]) {
-    let (nx, ny) = space.shape();
-    let mut axis = [0.0; MAX_BINS_PER_AXIS];
-    for (k, x) in axis[..nx].iter_mut().enumerate() {
-        *x = space.axis_centre(k);
-    }
-    let axis = &axis[..nx];
+/// The fill of the bins without records (SPEC §5, §9): along axis 0 for each
+/// line that holds a recorded bin, then along axis 1, then axis 2. In each
+/// later pass a bin counts as known when an earlier pass filled it, which is
+/// when the slab of bins sharing its coordinates on this and the later axes
+/// holds a record; the pattern is then one per slab, and one set of knots
+/// serves its every line (the columns of 2D).
+fn fill(space: &Space, mode: Interpolation, f: &mut [f64], counts: &[u32]) {
+    let n = space.bins;
+    let mut xs = [0.0; MAX_BINS_PER_AXIS];
     let mut known = [false; MAX_BINS_PER_AXIS];
-    let mut row_filled = [false; MAX_BINS_PER_AXIS];
-    for (iy, filled) in row_filled[..ny].iter_mut().enumerate() {
-        let row = iy * nx..(iy + 1) * nx;
-        for (k, &c) in known.iter_mut().zip(&counts[row.clone()]) {
-            *k = c > 0;
-        }
-        *filled = known[..nx].contains(&true);
-        if *filled && known[..nx].contains(&false) {
-            fill_line(axis, &mut f[row], &known[..nx]);
-        }
+    let mut line = [0.0; MAX_BINS_PER_AXIS];
+    // has[j]: slab j holds a record, slabs indexed by their coordinates on the axes
+    // from the pass's own on (k + len·u); at first every bin is its own slab.
+    let mut has = [false; MAX_BINS];
+    for (h, &c) in has.iter_mut().zip(counts) {
+        *h = c > 0;
     }
-    if ny == 1 || row_filled[..ny].iter().all(|&r| r) {
-        return;
-    }
-    let mut column = [0.0; MAX_BINS_PER_AXIS];
-    let knots = Knots::new(axis, &row_filled[..ny]);
-    for ix in 0..nx {
-        for iy in 0..ny {
-            column[iy] = f[iy * nx + ix];
+    for axis in 0..space.dim {
+        let len = n[axis];
+        for (k, x) in xs[..len].iter_mut().enumerate() {
+            *x = space.axis_centre(axis, k);
         }
-        knots.fill(axis, &mut column[..ny]);
-        for iy in 0..ny {
-            f[iy * nx + ix] = column[iy];
+        // Bin of (lower l, along k, upper u): l + stride·(k + len·u).
+        let stride: usize = n[..axis].iter().product();
+        let uppers: usize = n[axis + 1..].iter().product();
+        for u in 0..uppers {
+            for (k, known) in known[..len].iter_mut().enumerate() {
+                *known = has[k + len * u];
+            }
+            let pattern = &known[..len];
+            // The next pass's slab u holds a record when one of this pass's slabs along it does
+            // (has[u] is written after has[len·u..] is read, and no later u reads it).
+            let any = pattern.contains(&true);
+            has[u] = any;
+            if !(any && pattern.contains(&false)) {
+                continue;
+            }
+            let knots = Knots::with(mode, &xs[..len], pattern);
+            if stride == 1 {
+                // Axis 0: the line is contiguous, filled where it lies.
+                knots.fill(&xs[..len], &mut f[len * u..len * (u + 1)]);
+                continue;
+            }
+            let bin = |l: usize, k: usize| l + stride * (k + len * u);
+            for l in 0..stride {
+                for (k, v) in line[..len].iter_mut().enumerate() {
+                    *v = f[bin(l, k)];
+                }
+                knots.fill(&xs[..len], &mut line[..len]);
+                for (k, &v) in line[..len].iter().enumerate() {
+                    f[bin(l, k)] = v;
+                }
+            }
         }
     }
 }
@@ -189,7 +209,7 @@ mod tests {
         let mut t = Table::new(&s, WeightMode::Paper);
         t.add(WeightMode::Paper, 3, 0, -10.0);
         t.add(WeightMode::Paper, 3, 2, -4.0);
-        t.rebuild(&s, WeightMode::Paper);
+        t.rebuild(&s, WeightMode::Paper, Interpolation::NaturalSpline);
         assert_eq!(t.f[3], -4.0);
     }
 
@@ -201,7 +221,7 @@ mod tests {
         let mut t = Table::new(&s, mode);
         t.add(mode, 3, 0, -10.0);
         t.add(mode, 3, 2, -4.0);
-        t.rebuild(&s, mode);
+        t.rebuild(&s, mode, Interpolation::NaturalSpline);
         assert_eq!(t.f[3], -5.5);
     }
 
@@ -215,7 +235,7 @@ mod tests {
         for (b, r) in [0.0, 1.0, 2.0, 4.0].into_iter().enumerate() {
             t.add(mode, b, 0, r);
         }
-        t.rebuild(&s, mode);
+        t.rebuild(&s, mode, Interpolation::NaturalSpline);
         assert_eq!(f_bar::<4>(&t), [0.0, 0.25, 0.5, 1.0]);
         let expected = [1.0 / 2.25, 0.75 / 2.25, 0.5 / 2.25, 0.0];
         for (p, e) in t.p[..4].iter().zip(expected) {
@@ -240,7 +260,7 @@ mod tests {
         for b in [5, 10, 20] {
             t.add(mode, b, 0, -s.centre(b)[0]);
         }
-        t.rebuild(&s, mode);
+        t.rebuild(&s, mode, Interpolation::NaturalSpline);
         for b in 5..=20 {
             assert!((t.f[b] + s.centre(b)[0]).abs() < 1e-12);
         }
@@ -256,17 +276,17 @@ mod tests {
         let s = Space::new(&Config::paper_navigation(0.5));
         let mode = WeightMode::WeightedMean;
         let mut t = Table::new(&s, mode);
-        let plane = |p: [f64; 2]| p[0] + 2.0 * p[1];
+        let plane = |p: [f64; 3]| p[0] + 2.0 * p[1];
         for (iy, ix) in [(2, 1), (2, 6), (7, 0), (7, 4), (7, 9)] {
             let b = iy * 10 + ix;
             t.add(mode, b, 0, plane(s.centre(b)));
         }
-        t.rebuild(&s, mode);
+        t.rebuild(&s, mode, Interpolation::NaturalSpline);
         for iy in 0..10 {
             for ix in 1..7 {
                 let b = iy * 10 + ix;
                 let c = s.centre(b);
-                let held = [c[0], c[1].clamp(s.axis_centre(2), s.axis_centre(7))];
+                let held = [c[0], c[1].clamp(s.axis_centre(1, 2), s.axis_centre(1, 7)), 0.0];
                 assert!((t.f[b] - plane(held)).abs() < 1e-12, "bin ({ix}, {iy})");
             }
         }

@@ -3,29 +3,73 @@
 //! Little-endian, versioned, closed by an FNV-1a checksum. Only true state is
 //! stored; f, f̄ and p are rebuilt from the accumulators on restore.
 
+use crate::config::BoxSpace;
 use crate::engine::EngineOf;
 use crate::rng::Pcg32;
 use crate::schedule::Schedule;
 use crate::space::Space;
-use crate::{Config, Error, MAX_BINS, MAX_SCORE, MAX_TASKS, SpaceKind, Strategy, WeightMode};
+use crate::spline::Interpolation;
+use crate::{Config, Error, MAX_BINS, MAX_DIM, MAX_SCORE, MAX_TASKS, SpaceKind, Strategy, WeightMode};
 
 const MAGIC: [u8; 8] = *b"RMRLGTS\0";
-/// The snapshot format version this build writes and reads. Version 2 is
-/// engine v2 (SplitMix64 seeding, regions as intervals of difficulty): a
-/// version-1 engine would go on with other draws than it began with, so its
-/// snapshots are refused with [`Error::SnapshotVersion`].
-pub const SNAPSHOT_VERSION: u32 = 2;
+/// The newest snapshot format version this build writes and reads.
+///
+/// Version 3 adds the box space and the interpolation (SPEC §9) and three
+/// coordinates per task. An engine of one of the paper's spaces with the
+/// natural spline still writes version 2, byte for byte as before, so its
+/// snapshots stay readable by older builds; every other engine writes version 3.
+/// Version 2 is engine v2 (SplitMix64 seeding, regions as intervals of
+/// difficulty), read as a natural-spline engine. A version-1 engine would go
+/// on with other draws than it began with, so its snapshots are refused with
+/// [`Error::SnapshotVersion`].
+pub const SNAPSHOT_VERSION: u32 = 3;
 
-const HEADER_LEN: usize = 8 + 4 + 4 + 4 * 8 + 3 * 4 + 8 + 2 * 8 + 4 + 1 + 1 + 8 + 4 + 4;
-const TASK_LEN: usize = 16;
+/// The oldest format version this build reads.
+const OLDEST_VERSION: u32 = 2;
+
+const HEADER_LEN_V2: usize = 8 + 4 + 4 + 4 * 8 + 3 * 4 + 8 + 2 * 8 + 4 + 1 + 1 + 8 + 4 + 4;
+/// Version 3's box: its dimension, then low, high, easy, scale and bin width per axis.
+const BOX_LEN: usize = 4 + 5 * MAX_DIM * 8;
 const BIN_LEN: usize = 8 + 8 + 4;
 const CHECKSUM_LEN: usize = 8;
 
-/// The largest snapshot any engine writes.
-pub const MAX_SNAPSHOT_LEN: usize = snapshot_len(MAX_TASKS, MAX_BINS);
+const fn header_len(version: u32) -> usize {
+    if version == 2 { HEADER_LEN_V2 } else { HEADER_LEN_V2 + BOX_LEN }
+}
 
-const fn snapshot_len(tasks: usize, bins: usize) -> usize {
-    HEADER_LEN + tasks * TASK_LEN + 4 + bins * BIN_LEN + CHECKSUM_LEN
+/// Coordinates stored per task: 2 in version 2, 3 from version 3.
+const fn task_coordinates(version: u32) -> usize {
+    if version == 2 { 2 } else { MAX_DIM }
+}
+
+/// The largest snapshot any engine writes.
+pub const MAX_SNAPSHOT_LEN: usize = snapshot_len(SNAPSHOT_VERSION, MAX_TASKS, MAX_BINS);
+/// The largest snapshot an engine of the paper's spaces with the natural spline writes (version 2).
+pub const MAX_PAPER_SNAPSHOT_LEN: usize = snapshot_len(2, MAX_TASKS, MAX_BINS);
+
+const fn snapshot_len(version: u32, tasks: usize, bins: usize) -> usize {
+    header_len(version) + tasks * task_coordinates(version) * 8 + 4 + bins * BIN_LEN + CHECKSUM_LEN
+}
+
+/// The version a config's snapshots are written in: 2 when that format can
+/// hold it (a paper space, the natural spline), else 3.
+fn version_for(config: &Config) -> u32 {
+    if config.kind != SpaceKind::Box && config.interpolation == Interpolation::NaturalSpline { 2 } else { SNAPSHOT_VERSION }
+}
+
+/// Every bit of a config, in one order: two configs with the same words are
+/// the same config to the bit (−0.0 and 0.0 differ), which `==` on f64 is not.
+fn config_words(c: &Config) -> [u64; 10 + 1 + 5 * MAX_DIM] {
+    let mut words = [0u64; 10 + 1 + 5 * MAX_DIM];
+    let b = &c.boxed;
+    let head = [c.kind.code() as u64, c.strategy.code() as u64, c.weight_mode.code() as u64, c.interpolation.code() as u64];
+    let fields = head.into_iter().chain([c.tau_min, c.tau_max, c.bin_width, c.delta].map(f64::to_bits));
+    let counts = [c.tasks_per_epoch, c.n_epoch, c.n_interval, b.dim].map(u64::from);
+    let axes = [b.low, b.high, b.easy, b.scale, b.bin_width].into_iter().flatten().map(f64::to_bits);
+    for (w, v) in words.iter_mut().zip(fields.chain(counts).chain([c.seed]).chain(axes)) {
+        *w = v;
+    }
+    words
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -92,11 +136,11 @@ impl Reader<'_> {
 
 impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
     /// The largest snapshot an engine of these capacities writes.
-    pub const MAX_SNAPSHOT_LEN: usize = snapshot_len(TASKS, BINS);
+    pub const MAX_SNAPSHOT_LEN: usize = snapshot_len(SNAPSHOT_VERSION, TASKS, BINS);
 
     /// The length of this engine's snapshot now.
     pub fn snapshot_len(&self) -> usize {
-        snapshot_len(self.tasks.len(), self.space.bin_count())
+        snapshot_len(version_for(&self.config), self.tasks.len(), self.space.bin_count())
     }
 
     /// Writes the snapshot into `out`; returns its length.
@@ -105,9 +149,11 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         let buf = out.get_mut(..len).ok_or(Error::BufferTooSmall)?;
         let mut w = Writer { buf, at: 0 };
         let c = &self.config;
+        let version = version_for(c);
         w.put(&MAGIC);
-        w.u32(SNAPSHOT_VERSION);
-        for code in [c.kind.code(), c.strategy.code(), c.weight_mode.code(), 0] {
+        w.u32(version);
+        // Version 2's fourth byte was reserved as 0: the natural spline's code.
+        for code in [c.kind.code(), c.strategy.code(), c.weight_mode.code(), c.interpolation.code()] {
             w.u8(code as u8);
         }
         for v in [c.tau_min, c.tau_max, c.bin_width, c.delta] {
@@ -117,6 +163,15 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
             w.u32(v);
         }
         w.u64(c.seed);
+        if version >= 3 {
+            let b = &c.boxed;
+            w.u32(b.dim);
+            for axes in [b.low, b.high, b.easy, b.scale, b.bin_width] {
+                for v in axes {
+                    w.f64(v);
+                }
+            }
+        }
         let (state, increment) = self.rng.words();
         w.u64(state);
         w.u64(increment);
@@ -127,8 +182,9 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         w.u32(self.schedule.map_or(0, |s| s.expansions));
         w.u32(self.tasks.len() as u32);
         for t in &self.tasks {
-            w.f64(t[0]);
-            w.f64(t[1]);
+            for &x in &t[..task_coordinates(version)] {
+                w.f64(x);
+            }
         }
         let bins = self.space.bin_count();
         w.u32(bins as u32);
@@ -161,16 +217,21 @@ impl<const BINS: usize, const TASKS: usize> EngineOf<BINS, TASKS> {
         let checked = Checked::read(bytes)?;
         Self::check_capacity(&checked.config)?;
         // From here on nothing can fail.
-        let Checked { config, rng, epoch, awaiting_record, schedule, tasks, bins } = checked;
+        let Checked { config, rng, epoch, awaiting_record, schedule, tasks, task_len, bins } = checked;
         let space = Space::new(&config);
         (self.config, self.space, self.rng, self.epoch) = (config, space, rng, epoch);
         (self.awaiting_record, self.schedule) = (awaiting_record, schedule);
         self.tasks.clear();
-        for t in tasks.chunks_exact(TASK_LEN) {
-            let pushed = self.tasks.push([f64_at(t, 0), f64_at(t, 8)]);
+        for t in tasks.chunks_exact(task_len) {
+            let mut task = [0.0; MAX_DIM];
+            for (i, x) in task.iter_mut().enumerate().take(task_len / 8) {
+                *x = f64_at(t, 8 * i);
+            }
+            let pushed = self.tasks.push(task);
             debug_assert!(pushed.is_ok(), "checked: at most N tasks");
         }
-        self.table.load(&space, config.weight_mode, bins.chunks_exact(BIN_LEN).map(|b| (f64_at(b, 0), f64_at(b, 8), u32_at(b, 16))));
+        let fill = config.interpolation;
+        self.table.load(&space, config.weight_mode, fill, bins.chunks_exact(BIN_LEN).map(|b| (f64_at(b, 0), f64_at(b, 8), u32_at(b, 16))));
         // The envelope (lib.rs) keeps every reachable state finite; the checks above admit no other.
         debug_assert!(self.f().iter().chain(&self.table.p[..space.bin_count()]).all(|x| x.is_finite()));
         Ok(())
@@ -194,6 +255,8 @@ struct Checked<'a> {
     awaiting_record: bool,
     schedule: Option<Schedule>,
     tasks: &'a [u8],
+    /// Bytes per task record.
+    task_len: usize,
     bins: &'a [u8],
 }
 
@@ -203,7 +266,8 @@ impl<'a> Checked<'a> {
         if r.take::<8>()? != MAGIC {
             return Err(Error::BadSnapshot);
         }
-        if r.u32()? != SNAPSHOT_VERSION {
+        let version = r.u32()?;
+        if !(OLDEST_VERSION..=SNAPSHOT_VERSION).contains(&version) {
             return Err(Error::SnapshotVersion);
         }
         let body = bytes.len().checked_sub(CHECKSUM_LEN).ok_or(Error::BadSnapshot)?;
@@ -216,15 +280,12 @@ impl<'a> Checked<'a> {
         let kind = SpaceKind::from_code(i32::from(r.u8()?)).map_err(bad)?;
         let strategy = Strategy::from_code(i32::from(r.u8()?)).map_err(bad)?;
         let weight_mode = WeightMode::from_code(i32::from(r.u8()?)).map_err(bad)?;
-        // Unused bytes must be as `save` writes them, so that a snapshot is canonical:
-        // one that restores saves back to the same bytes.
-        if r.u8()? != 0 {
-            return Err(Error::BadSnapshot);
-        }
-        let config = Config {
+        let interpolation = Interpolation::from_code(i32::from(r.u8()?)).map_err(bad)?;
+        let mut config = Config {
             kind,
             strategy,
             weight_mode,
+            interpolation,
             tau_min: r.f64()?,
             tau_max: r.f64()?,
             bin_width: r.f64()?,
@@ -233,8 +294,25 @@ impl<'a> Checked<'a> {
             n_epoch: r.u32()?,
             n_interval: r.u32()?,
             seed: r.u64()?,
+            boxed: BoxSpace::UNUSED,
         };
+        if version >= 3 {
+            let b = &mut config.boxed;
+            b.dim = r.u32()?;
+            for axes in [&mut b.low, &mut b.high, &mut b.easy, &mut b.scale, &mut b.bin_width] {
+                for v in axes.iter_mut() {
+                    *v = r.f64()?;
+                }
+            }
+        }
         config.validate().map_err(bad)?;
+        // A snapshot is canonical, so that one that restores saves back to the same
+        // bytes: its config in canonical form to the bit (unused fields 0), in the
+        // version `save` writes for it (version 2's reserved byte, the interpolation,
+        // 0).
+        if config_words(&config.canonical()) != config_words(&config) || version_for(&config) != version {
+            return Err(Error::BadSnapshot);
+        }
         let space = Space::new(&config);
         let (state, increment) = (r.u64()?, r.u64()?);
         let rng = Pcg32::from_words(state, increment).ok_or(Error::BadSnapshot)?;
@@ -262,9 +340,14 @@ impl<'a> Checked<'a> {
             return Err(Error::BadSnapshot);
         }
         let tasks_at = r.at;
+        let coordinates = task_coordinates(version);
         for _ in 0..task_count {
-            let task = [r.f64()?, r.f64()?];
-            if !space.contains(task) || (space.dim() == 1 && task[1].to_bits() != 0) {
+            let mut task = [0.0; MAX_DIM];
+            for x in &mut task[..coordinates] {
+                *x = r.f64()?;
+            }
+            // The coordinates past the space's dimension are 0, as the engine draws them.
+            if !space.contains(task) || task[space.dim()..].iter().any(|x| x.to_bits() != 0) {
                 return Err(Error::BadSnapshot);
             }
         }
@@ -287,7 +370,7 @@ impl<'a> Checked<'a> {
         if r.at != body {
             return Err(Error::BadSnapshot);
         }
-        Ok(Checked { config, rng, epoch, awaiting_record, schedule, tasks, bins })
+        Ok(Checked { config, rng, epoch, awaiting_record, schedule, tasks, task_len: coordinates * 8, bins })
     }
 }
 

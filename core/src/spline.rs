@@ -8,8 +8,8 @@
 //! The natural spline can overshoot: between knots it may rise above every
 //! known score, and that bin then gets the highest f̄ and p = 0. `Pchip`
 //! (Fritsch–Carlson's monotone cubic) and `Linear` keep every filled value
-//! between the two knots around it. The engine fills with the natural spline;
-//! the other two are not yet selectable in its configuration.
+//! between the two knots around it. The engine fills with the one its
+//! configuration names ([`crate::Config::interpolation`]; the natural spline by default).
 
 use crate::MAX_BINS_PER_AXIS;
 

@@ -21,20 +21,20 @@ fn decimal_grid_points_on_edges_land_in_the_bin_that_starts_there() {
         assert_eq!(e.space().shape(), (n, 1));
         for k in 0..n {
             let x = decimal(lo + k as i64);
-            assert_eq!(e.space().bin_of([x, 0.0]), k, "{x} on [{lo}, {hi}]/10");
+            assert_eq!(e.space().bin_of([x, 0.0, 0.0]), k, "{x} on [{lo}, {hi}]/10");
         }
         // The upper end belongs to the last bin, closed at hi.
-        assert_eq!(e.space().bin_of([hi as f64 / 10.0, 0.0]), n - 1);
+        assert_eq!(e.space().bin_of([hi as f64 / 10.0, 0.0, 0.0]), n - 1);
     }
     // 0.3 with w = 0.1 is in [0.3, 0.4), and −0.4 in [−0.5, 0.5] is in bin 1.
-    assert_eq!(engine(Config::paper_velocity()).space().bin_of([0.3, 0.0]), 3);
+    assert_eq!(engine(Config::paper_velocity()).space().bin_of([0.3, 0.0, 0.0]), 3);
     let nav = engine(Config::paper_navigation(0.5));
-    assert_eq!(nav.space().bin_of([-0.4, -0.5]), 1);
+    assert_eq!(nav.space().bin_of([-0.4, -0.5, 0.0]), 1);
     let nav2 = engine(Config::paper_navigation(2.0));
     assert_eq!(nav2.space().shape(), (40, 40));
     for ky in 0..40 {
         for kx in 0..40 {
-            let t = [decimal(kx as i64 - 20), decimal(ky as i64 - 20)];
+            let t = [decimal(kx as i64 - 20), decimal(ky as i64 - 20), 0.0];
             assert_eq!(nav2.space().bin_of(t), ky * 40 + kx, "{t:?}");
         }
     }
@@ -43,8 +43,8 @@ fn decimal_grid_points_on_edges_land_in_the_bin_that_starts_there() {
 #[test]
 fn a_point_just_below_an_edge_counts_as_on_it_within_epsilon_only() {
     let e = engine(Config::paper_velocity());
-    assert_eq!(e.space().bin_of([0.3 - 0.5e-10, 0.0]), 3, "within 1e-9 bin widths: on the edge");
-    assert_eq!(e.space().bin_of([0.3 - 1e-8, 0.0]), 2, "further below: the bin before");
+    assert_eq!(e.space().bin_of([0.3 - 0.5e-10, 0.0, 0.0]), 3, "within 1e-9 bin widths: on the edge");
+    assert_eq!(e.space().bin_of([0.3 - 1e-8, 0.0, 0.0]), 2, "further below: the bin before");
 }
 
 #[test]
@@ -85,7 +85,7 @@ fn equal_scores_give_a_uniform_p() {
     let config = Config { strategy: Strategy::Approach2, weight_mode: WeightMode::WeightedMean, tau_max: 1.0, ..Config::paper_velocity() };
     let mut e = engine(config);
     e.next_tasks(0).unwrap();
-    e.record(0, &[[0.05, 0.0], [0.95, 0.0]], &[0.1, 0.1]).unwrap();
+    e.record(0, &[[0.05, 0.0, 0.0], [0.95, 0.0, 0.0]], &[0.1, 0.1]).unwrap();
     assert!(e.f().iter().all(|&v| v == 0.1));
     assert_uniform_p(&e, "two equal records on [0, 1]");
     // Every epoch-0 score equal in the navigation box, both weightings; and scores
@@ -113,7 +113,7 @@ fn the_maximum_normalises_to_exactly_one_and_its_p_to_zero() {
     let config = Config { weight_mode: WeightMode::WeightedMean, strategy: Strategy::Approach2, tau_max: 2.95, ..Config::paper_velocity() };
     let mut e = engine(config);
     e.next_tasks(0).unwrap();
-    let tasks: Vec<[f64; 2]> = (0..30).map(|b| e.space().centre(b)).collect();
+    let tasks: Vec<[f64; 3]> = (0..30).map(|b| e.space().centre(b)).collect();
     let scores: Vec<f64> = (0..30).map(|k| k as f64 / 3.0).collect();
     e.record(0, &tasks, &scores).unwrap();
     assert_eq!(f_bar(&e)[29], 1.0);

@@ -51,7 +51,7 @@ fn refused<const B: usize, const T: usize>(
 #[test]
 fn bad_calls_are_refused_and_change_nothing() {
     let mut e = engine(Config::paper_navigation(1.0));
-    refused(&mut e, Error::OutOfOrder, |e| e.record(0, &[[0.0, 0.0]], &[1.0]));
+    refused(&mut e, Error::OutOfOrder, |e| e.record(0, &[[0.0; 3]], &[1.0]));
     refused(&mut e, Error::WrongEpoch, |e| e.next_tasks(1).map(drop));
     let tasks = e.next_tasks(0).unwrap().to_vec();
     let scores = vec![-1.0; tasks.len()];
@@ -59,14 +59,14 @@ fn bad_calls_are_refused_and_change_nothing() {
     refused(&mut e, Error::WrongEpoch, |e| e.record(1, &tasks, &scores));
     refused(&mut e, Error::LengthMismatch, |e| e.record(0, &tasks, &scores[1..]));
     refused(&mut e, Error::EmptyRecord, |e| e.record(0, &[], &[]));
-    let many = vec![[0.0, 0.0]; MAX_TASKS + 1];
+    let many = vec![[0.0; 3]; MAX_TASKS + 1];
     refused(&mut e, Error::LengthOverCapacity, |e| e.record(0, &many, &vec![0.0; MAX_TASKS + 1]));
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let mut s = scores.clone();
         s[7] = bad;
         refused(&mut e, Error::NonFiniteScore, |e| e.record(0, &tasks, &s));
     }
-    for bad in [[1.01, 0.0], [0.0, -1.5], [f64::NAN, 0.0], [0.0, f64::INFINITY]] {
+    for bad in [[1.01, 0.0, 0.0], [0.0, -1.5, 0.0], [f64::NAN, 0.0, 0.0], [0.0, f64::INFINITY, 0.0]] {
         let mut t = tasks.clone();
         t[3] = bad;
         refused(&mut e, Error::TaskOutsideBox, |e| e.record(0, &t, &scores));
@@ -83,7 +83,7 @@ fn bad_calls_are_refused_and_change_nothing() {
 fn the_box_edges_are_inside() {
     let mut e = engine(Config::paper_velocity());
     e.next_tasks(0).unwrap();
-    e.record(0, &[[0.0, 0.0], [3.0, 0.0]], &[-1.0, -2.0]).unwrap();
+    e.record(0, &[[0.0; 3], [3.0, 0.0, 0.0]], &[-1.0, -2.0]).unwrap();
 }
 
 #[test]
@@ -104,8 +104,10 @@ fn corrupted_snapshots_are_refused() {
     }
     // Another format version is refused with its own status, before the checksum is read:
     // a version-1 snapshot (engine v1's draws) and a future one alike.
-    assert_eq!(SNAPSHOT_VERSION, 2);
-    for version in [1u32, 3] {
+    // This snapshot (a paper space, the natural spline) is written in version 2, which
+    // builds before the box spaces read too; version 3 is this build's newest.
+    assert_eq!((SNAPSHOT_VERSION, u32::from_le_bytes(good[8..12].try_into().unwrap())), (3, 2));
+    for version in [1u32, 4] {
         let mut other = good.clone();
         other[8..12].copy_from_slice(&version.to_le_bytes());
         assert_eq!(Engine::restore(&other).err(), Some(Error::SnapshotVersion), "version {version}");
@@ -138,6 +140,7 @@ fn any_config() -> impl Strategy2<Value = Config> {
                 n_epoch,
                 n_interval,
                 seed,
+                ..Config::paper_velocity()
             }
         },
     )
@@ -521,9 +524,11 @@ fn run_small<const B: usize, const T: usize>(e: &mut EngineOf<B, T>, epochs: u32
 #[test]
 fn the_state_is_sized_to_the_problem() {
     // The targets: the paper's 1D setting in 8 KB, 2D navigation at L = 2 in 64 KB.
+    // Any 1D config with 256 tasks took 8 KB until tasks had three coordinates (box
+    // spaces of up to 3 axes): 6 KB of its 8.6 KB are the 256 tasks.
     let sizes = [
         ("EngineOf<30, 40> (paper 1D)", std::mem::size_of::<EngineOf<30, 40>>(), 8 * 1024),
-        ("Engine1D (any 1D config, 256 tasks)", std::mem::size_of::<Engine1D>(), 8 * 1024),
+        ("Engine1D (any 1D config, 256 tasks)", std::mem::size_of::<Engine1D>(), 9 * 1024),
         ("EngineOf<1600, 20> (2D navigation, L = 2)", std::mem::size_of::<EngineOf<1600, 20>>(), 64 * 1024),
         ("Engine (any config)", std::mem::size_of::<Engine>(), 152 * 1024),
     ];

@@ -103,6 +103,7 @@ fn pool_measure(engine: &Engine, b: usize, (lo, hi): (f64, f64), side: Option<bo
             };
             square(hi) - square(lo)
         }
+        SpaceKind::Box => unreachable!("the box model is in tests/boxes.rs"),
     }
 }
 
@@ -328,7 +329,8 @@ fn draws_fingerprint(config: Config) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     for epoch in 0..80 {
         let tasks = e.next_tasks(epoch).unwrap().to_vec();
-        for bits in tasks.iter().flat_map(|t| t.map(f64::to_bits)) {
+        // Two coordinates per task, as tasks had when these were pinned (the third is 0).
+        for bits in tasks.iter().flat_map(|t| t[..2].iter().map(|x| x.to_bits())) {
             for byte in bits.to_le_bytes() {
                 hash = (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3);
             }

@@ -37,7 +37,8 @@ mod status;
 
 pub use config::*;
 pub use memory::{
-    RmrlGtsEngine, rmrl_gts_engine_align, rmrl_gts_engine_size, rmrl_gts_engine_size_for, rmrl_gts_free, rmrl_gts_init, rmrl_gts_new,
+    RmrlGtsEngine, rmrl_gts_box_engine_size_for, rmrl_gts_box_init, rmrl_gts_box_new, rmrl_gts_engine_align, rmrl_gts_engine_size,
+    rmrl_gts_engine_size_for, rmrl_gts_free, rmrl_gts_init, rmrl_gts_new,
 };
 pub use sampling::*;
 pub use scores::*;
@@ -72,17 +73,36 @@ pub unsafe extern "C" fn rmrl_gts_config_default(out: *mut RmrlGtsConfig) -> Rmr
     guard(|| unsafe { put(out, config_to_c(&Config::paper_velocity())) })
 }
 
+/// Fills `out` with the paper's velocity setting as a box: one axis [0, 3],
+/// easy point 0, scale 1, dτ_bin 0.1, the natural spline, and the other
+/// fields as `rmrl_gts_config_default`'s.
+///
+/// # Safety
+/// `out` must be NULL or valid for a write of `RmrlGtsBoxConfig`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_box_config_default(out: *mut RmrlGtsBoxConfig) -> RmrlGtsStatus {
+    let boxed = Config::box_space(Config::paper_velocity().as_box());
+    // SAFETY: `out` is NULL or writable (this function's contract); `put` checks NULL and alignment.
+    guard(|| unsafe { put(out, box_config_to_c(&boxed)) })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::status::ABI_STATUSES;
-    use rmrl_gts_core::{Error, Region, SpaceKind, Strategy, WeightMode};
+    use rmrl_gts_core::{Error, Interpolation, Region, SpaceKind, Strategy, WeightMode};
 
     #[test]
     fn integer_codes_agree_with_the_core() {
         assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_SYMMETRIC_2D), Ok(SpaceKind::Symmetric2D));
         assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_SYMMETRIC_1D), Ok(SpaceKind::Symmetric1D));
         assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_ONE_SIDED_1D), Ok(SpaceKind::OneSided1D));
+        assert_eq!(SpaceKind::from_code(RMRL_GTS_SPACE_BOX), Ok(SpaceKind::Box));
+        assert_eq!(Interpolation::from_code(RMRL_GTS_INTERPOLATION_NATURAL_SPLINE), Ok(Interpolation::NaturalSpline));
+        assert_eq!(Interpolation::from_code(RMRL_GTS_INTERPOLATION_PCHIP), Ok(Interpolation::Pchip));
+        assert_eq!(Interpolation::from_code(RMRL_GTS_INTERPOLATION_LINEAR), Ok(Interpolation::Linear));
+        assert_eq!(RMRL_GTS_MAX_DIM, rmrl_gts_core::MAX_DIM);
+        assert_eq!(RMRL_GTS_MAX_BINS, rmrl_gts_core::MAX_BINS);
         assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_UNIFORM), Ok(Strategy::Uniform));
         assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_APPROACH1), Ok(Strategy::Approach1));
         assert_eq!(Strategy::from_code(RMRL_GTS_STRATEGY_APPROACH2), Ok(Strategy::Approach2));
@@ -95,7 +115,8 @@ mod tests {
         assert_eq!(Region::from_code(RMRL_GTS_REGION_DIFFICULT), Ok(Some(Region::Difficult)));
         assert_eq!(RMRL_GTS_MAX_TASKS, rmrl_gts_core::MAX_TASKS);
         assert_eq!(RMRL_GTS_MAX_BINS_PER_AXIS, rmrl_gts_core::MAX_BINS_PER_AXIS);
-        assert_eq!(RMRL_GTS_MAX_SNAPSHOT_LEN, rmrl_gts_core::MAX_SNAPSHOT_LEN);
+        assert_eq!(RMRL_GTS_MAX_BOX_SNAPSHOT_LEN, rmrl_gts_core::MAX_SNAPSHOT_LEN);
+        assert_eq!(RMRL_GTS_MAX_SNAPSHOT_LEN, rmrl_gts_core::MAX_PAPER_SNAPSHOT_LEN);
     }
 
     /// The message `rmrl_gts_status_str` gives for `code`.

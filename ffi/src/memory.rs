@@ -47,18 +47,19 @@ pub(crate) struct Slot<E> {
     engine: E,
 }
 
-/// The 2D tier: up to 40 × 40 bins (2D navigation at L = 2 with the paper's bin width), in 64 KB.
+/// The 2D tier: up to 40 × 40 bins (2D navigation at L = 2 with the paper's bin width), in 64 KB;
+/// boxes of up to 1600 bins in 2 or 3 axes too.
 pub(crate) type Engine2D = EngineOf<1600, MAX_TASKS>;
 
 /// The engine sizes the ABI builds, smallest first: an engine is built in the
 /// first whose capacities hold its config.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Tier {
-    /// Any 1D config (`Engine1D`: 64 bins), about 7 KB.
+    /// Any 1D config (`Engine1D`: 64 bins), about 9 KB.
     OneD = 1,
-    /// 2D up to 1600 bins (`Engine2D`), about 62 KB.
+    /// Up to 1600 bins (`Engine2D`; 2D, or a 3D box), about 64 KB.
     TwoD = 2,
-    /// Any config (`Engine`), about 150 KB.
+    /// Any config (`Engine`), about 160 KB.
     Any = 3,
 }
 
@@ -163,20 +164,23 @@ pub extern "C" fn rmrl_gts_engine_size() -> usize {
 }
 
 /// Bytes of caller memory that `rmrl_gts_init` needs for `config`: the
-/// smallest engine whose capacities hold it (about 7 KB for any 1D config,
-/// 62 KB for 2D up to 40 × 40 bins, 150 KB beyond).
+/// smallest engine whose capacities hold it (about 9 KB for any 1D config,
+/// 64 KB up to 1600 bins, 2D navigation at L = 2 among them, 160 KB beyond).
 ///
 /// # Safety
 /// `config` NULL or valid for a read; `size` NULL or valid for a write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_engine_size_for(config: *const RmrlGtsConfig, size: *mut usize) -> RmrlGtsStatus {
-    guard(|| {
-        // SAFETY: `config` is NULL or readable (this function's contract).
-        let config = unsafe { read_config(config) }?;
-        let tier = Tier::of(&config)?;
-        // SAFETY: `size` is NULL or writable (this function's contract); `put` checks NULL and alignment.
-        unsafe { put(size, tier.size()) }
-    })
+    // SAFETY: `config` is NULL or readable, `size` NULL or writable (this function's contract).
+    guard(|| unsafe { size_for(read_config(config)?, size) })
+}
+
+/// # Safety
+/// `size` NULL or valid for a write.
+unsafe fn size_for(config: Config, size: *mut usize) -> Outcome {
+    let tier = Tier::of(&config)?;
+    // SAFETY: `size` is NULL or writable (the contract); `put` checks NULL and alignment.
+    unsafe { put(size, tier.size()) }
 }
 
 /// Alignment of the memory `rmrl_gts_init` needs.
@@ -201,22 +205,33 @@ pub unsafe extern "C" fn rmrl_gts_init(
     config: *const RmrlGtsConfig,
     out: *mut *mut RmrlGtsEngine,
 ) -> RmrlGtsStatus {
-    guard(|| {
-        let slot = checked_mut(memory.cast::<RmrlGtsEngine>())?;
-        // SAFETY: `config` is NULL or readable (this function's contract).
-        let config = unsafe { read_config(config) }?;
-        checked_mut(out)?;
-        let tier = Tier::of(&config)?;
-        if size < tier.size() {
-            return Err(Error::BufferTooSmall.into());
-        }
-        // SAFETY: `slot` is non-NULL and 8-aligned (checked) and holds `size` ≥ `tier.size()`
-        // writable bytes by the caller's contract; `out` is NULL or writable, and `put` checks it.
-        unsafe {
-            build_tier(slot, tier, config, false)?;
-            put(out, slot)
-        }
-    })
+    // SAFETY: the pointers are NULL or valid as `init_with` needs (this function's contract).
+    guard(|| unsafe { init_with(memory, size, || read_config(config), out) })
+}
+
+/// `rmrl_gts_init` with the config `read` gives, read after the memory is checked.
+///
+/// # Safety
+/// As `rmrl_gts_init`'s `memory`, `size` and `out`.
+unsafe fn init_with(
+    memory: *mut c_void,
+    size: usize,
+    read: impl FnOnce() -> Result<Config, RmrlGtsStatus>,
+    out: *mut *mut RmrlGtsEngine,
+) -> Outcome {
+    let slot = checked_mut(memory.cast::<RmrlGtsEngine>())?;
+    let config = read()?;
+    checked_mut(out)?;
+    let tier = Tier::of(&config)?;
+    if size < tier.size() {
+        return Err(Error::BufferTooSmall.into());
+    }
+    // SAFETY: `slot` is non-NULL and 8-aligned (checked) and holds `size` ≥ `tier.size()`
+    // writable bytes by the caller's contract; `out` is NULL or writable, and `put` checks it.
+    unsafe {
+        build_tier(slot, tier, config, false)?;
+        put(out, slot)
+    }
 }
 
 /// A fresh heap slot for an engine of `E`.
@@ -239,22 +254,61 @@ pub(crate) unsafe fn release<E>(p: *mut RmrlGtsEngine) {
 /// `config` NULL or valid; `out` NULL or valid for a write of one pointer.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn rmrl_gts_new(config: *const RmrlGtsConfig, out: *mut *mut RmrlGtsEngine) -> RmrlGtsStatus {
-    guard(|| {
-        // SAFETY: `config` is NULL or readable (this function's contract).
-        let config = unsafe { read_config(config) }?;
-        checked_mut(out)?;
-        let tier = Tier::of(&config)?;
-        let memory = match tier {
-            Tier::OneD => allocate::<Engine1D>(),
-            Tier::TwoD => allocate::<Engine2D>(),
-            Tier::Any => allocate::<Engine>(),
-        };
-        // SAFETY: a fresh allocation of the tier's slot; `build_tier` leaves a valid engine in it
-        // (a validated config that fits the tier: its reset cannot fail).
-        unsafe { build_tier(memory, tier, config, true) }?;
-        // SAFETY: `out` is non-NULL and aligned (checked) and writable by the caller's contract.
-        unsafe { put(out, memory) }
-    })
+    // SAFETY: `config` is NULL or readable, `out` NULL or writable (this function's contract).
+    guard(|| unsafe { new_engine(read_config(config)?, out) })
+}
+
+/// # Safety
+/// `out` NULL or valid for a write of one pointer.
+unsafe fn new_engine(config: Config, out: *mut *mut RmrlGtsEngine) -> Outcome {
+    checked_mut(out)?;
+    let tier = Tier::of(&config)?;
+    let memory = match tier {
+        Tier::OneD => allocate::<Engine1D>(),
+        Tier::TwoD => allocate::<Engine2D>(),
+        Tier::Any => allocate::<Engine>(),
+    };
+    // SAFETY: a fresh allocation of the tier's slot; `build_tier` leaves a valid engine in it
+    // (a validated config that fits the tier: its reset cannot fail).
+    unsafe { build_tier(memory, tier, config, true) }?;
+    // SAFETY: `out` is non-NULL and aligned (checked) and writable by the caller's contract.
+    unsafe { put(out, memory) }
+}
+
+/// `rmrl_gts_engine_size_for` for a box configuration.
+///
+/// # Safety
+/// `config` NULL or valid for a read; `size` NULL or valid for a write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_box_engine_size_for(config: *const RmrlGtsBoxConfig, size: *mut usize) -> RmrlGtsStatus {
+    // SAFETY: `config` is NULL or readable, `size` NULL or writable (this function's contract).
+    guard(|| unsafe { size_for(read_box_config(config)?, size) })
+}
+
+/// `rmrl_gts_init` for a box configuration: an engine in caller memory of at
+/// least `rmrl_gts_box_engine_size_for(config)` bytes.
+///
+/// # Safety
+/// As `rmrl_gts_init`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_box_init(
+    memory: *mut c_void,
+    size: usize,
+    config: *const RmrlGtsBoxConfig,
+    out: *mut *mut RmrlGtsEngine,
+) -> RmrlGtsStatus {
+    // SAFETY: the pointers are NULL or valid as `init_with` needs (this function's contract).
+    guard(|| unsafe { init_with(memory, size, || read_box_config(config), out) })
+}
+
+/// `rmrl_gts_new` for a box configuration; release it with `rmrl_gts_free`.
+///
+/// # Safety
+/// `config` NULL or valid; `out` NULL or valid for a write of one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_box_new(config: *const RmrlGtsBoxConfig, out: *mut *mut RmrlGtsEngine) -> RmrlGtsStatus {
+    // SAFETY: `config` is NULL or readable, `out` NULL or writable (this function's contract).
+    guard(|| unsafe { new_engine(read_box_config(config)?, out) })
 }
 
 /// Releases an engine made by `rmrl_gts_new`. NULL and engines made by

@@ -20,7 +20,8 @@ pub unsafe extern "C" fn rmrl_gts_get_config(engine: *const RmrlGtsEngine, out: 
     })
 }
 
-/// Coordinates per task (1 or 2) and bins along x and y (ny = 1 in 1D).
+/// Coordinates per task (1 to 3) and bins along x and y (ny = 1 in 1D). A
+/// 3D box has bins along z too: `rmrl_gts_bins_per_axis` gives all three.
 ///
 /// # Safety
 /// Pointers NULL or valid.
@@ -119,7 +120,7 @@ pub unsafe extern "C" fn rmrl_gts_record(
         }
         // SAFETY: `tasks` and `scores` are NULL or readable for `count · dim` and `count` doubles.
         let (coords, scores) = unsafe { (input(tasks, count * dim)?, input(scores, count)?) };
-        let mut points = [[0.0; 2]; RMRL_GTS_MAX_TASKS];
+        let mut points = [[0.0; RMRL_GTS_MAX_DIM]; RMRL_GTS_MAX_TASKS];
         for (p, c) in points.iter_mut().zip(coords.chunks_exact(dim)) {
             p[..dim].copy_from_slice(c);
         }
@@ -142,5 +143,44 @@ pub unsafe extern "C" fn rmrl_gts_regions(engine: *const RmrlGtsEngine, out: *mu
         let regions = RmrlGtsRegions { tau_mean: e.tau_mean()?, m1: r.m1, m2: r.m2, expansions: r.expansions };
         // SAFETY: `out` is non-NULL and aligned (checked), writable by the caller's contract.
         unsafe { put(out, regions) }
+    })
+}
+
+/// The engine's configuration as a box (`rmrl_gts_box_new`'s input): every
+/// engine has one, and it alone holds the interpolation. For the paper's
+/// spaces it is their box (one-sided 1D: easy point τmin, scale 1; symmetric:
+/// easy point 0), which builds the same engine, except for one-sided 1D with
+/// τmin > 0 (a box with c = τmin is the same curriculum in exact arithmetic,
+/// not to the bit; SPEC §9).
+///
+/// # Safety
+/// Pointers NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_get_box_config(engine: *const RmrlGtsEngine, out: *mut RmrlGtsBoxConfig) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let e = unsafe { engine_ref(engine) }?;
+        // SAFETY: `out` is NULL or writable (this function's contract); `put` checks NULL and alignment.
+        unsafe { put(out, box_config_to_c(e.config())) }
+    })
+}
+
+/// Coordinates per task (1 to 3) and bins along each of the
+/// `RMRL_GTS_MAX_DIM` axes (1 past the dimension); the engine has their product.
+///
+/// # Safety
+/// `dim` NULL or valid for a write; `bins` NULL or valid for writes of
+/// `RMRL_GTS_MAX_DIM` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rmrl_gts_bins_per_axis(engine: *const RmrlGtsEngine, dim: *mut usize, bins: *mut usize) -> RmrlGtsStatus {
+    guard(|| {
+        // SAFETY: `engine` is NULL or a live engine (this function's contract).
+        let space = unsafe { engine_ref(engine) }?.space();
+        checked_mut(dim)?;
+        // SAFETY: `bins` is NULL or writable for RMRL_GTS_MAX_DIM values (this function's contract).
+        let bins = unsafe { output(bins, RMRL_GTS_MAX_DIM) }?;
+        bins.copy_from_slice(&space.bins_per_axis());
+        // SAFETY: `dim` is non-NULL and aligned (checked), writable by the caller's contract.
+        unsafe { put(dim, space.dim()) }
     })
 }

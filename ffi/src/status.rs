@@ -19,7 +19,7 @@ pub enum RmrlGtsStatus {
     RMRL_GTS_ERR_MISALIGNED = 2,
     /// internal error caught at the ABI boundary; the engine is unchanged
     RMRL_GTS_ERR_INTERNAL = 3,
-    /// space kind must be one_sided_1d, symmetric_1d or symmetric_2d
+    /// space kind must be one_sided_1d, symmetric_1d, symmetric_2d or box
     RMRL_GTS_ERR_INVALID_SPACE_KIND = 10,
     /// strategy must be uniform, approach1, approach2 or rmrl_gts
     RMRL_GTS_ERR_INVALID_STRATEGY = 11,
@@ -71,6 +71,12 @@ pub enum RmrlGtsStatus {
     RMRL_GTS_ERR_COUNT_OVERFLOW = 34,
     /// epochs run from 0 to 4294967294: the epoch counter is at its end
     RMRL_GTS_ERR_EPOCHS_EXHAUSTED = 35,
+    /// interpolation must be natural_spline, pchip or linear
+    RMRL_GTS_ERR_INVALID_INTERPOLATION = 36,
+    /// a box has 1, 2 or 3 axes, and the fields of the axes past them are 0
+    RMRL_GTS_ERR_INVALID_DIMENSION = 37,
+    /// the easy point must lie in the box and every scale in [1e-60, 1e100]
+    RMRL_GTS_ERR_INVALID_EASY_POINT = 38,
 }
 
 /// The ABI's own statuses; every other one is an engine error.
@@ -112,6 +118,9 @@ impl From<Error> for RmrlGtsStatus {
             Error::ScoreOutOfRange => RMRL_GTS_ERR_SCORE_OUT_OF_RANGE,
             Error::CountOverflow => RMRL_GTS_ERR_COUNT_OVERFLOW,
             Error::EpochsExhausted => RMRL_GTS_ERR_EPOCHS_EXHAUSTED,
+            Error::InvalidInterpolation => RMRL_GTS_ERR_INVALID_INTERPOLATION,
+            Error::InvalidDimension => RMRL_GTS_ERR_INVALID_DIMENSION,
+            Error::InvalidEasyPoint => RMRL_GTS_ERR_INVALID_EASY_POINT,
         }
     }
 }

@@ -269,7 +269,8 @@ fn each_config_gets_the_memory_it_needs_and_an_engine_holds_what_fits_it() {
     let large = config(RMRL_GTS_SPACE_SYMMETRIC_2D);
     let sizes = [size_for(&velocity), size_for(&navigation_l2), size_for(&large)];
     println!("engine sizes: 1D {} B, 2D L = 2 (40 x 40 bins) {} B, 2D 60 x 60 bins {} B", sizes[0], sizes[1], sizes[2]);
-    assert!(sizes[0] <= 8 * 1024 && sizes[1] <= 64 * 1024 && sizes[2] == rmrl_gts_engine_size());
+    // 1D took 8 KB until tasks had three coordinates (box spaces): 6 KB of it are 256 tasks.
+    assert!(sizes[0] <= 9 * 1024 && sizes[1] <= 64 * 1024 && sizes[2] == rmrl_gts_engine_size());
     assert!(sizes[0] < sizes[1] && sizes[1] < sizes[2]);
     unsafe {
         let mut size = 0;

@@ -35,7 +35,7 @@ fn each_status_in_the_header_carries_its_message() {
         assert_eq!(comment, message, "{name}");
         checked += 1;
     }
-    assert_eq!(checked, 30, "4 ABI statuses and the core's 26 errors");
+    assert_eq!(checked, 33, "4 ABI statuses and the core's 29 errors");
 }
 
 #[test]

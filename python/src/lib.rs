@@ -13,7 +13,10 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
-use rmrl_gts_core::{Config, Engine as Core, Error, MAX_SNAPSHOT_LEN, MAX_TASKS, Named, Point, Region, SpaceKind, Strategy, WeightMode};
+use rmrl_gts_core::{
+    BoxSpace, Config, Engine as Core, Error, Interpolation, MAX_DIM, MAX_SNAPSHOT_LEN, MAX_TASKS, Named, Point, Region, SpaceKind,
+    Strategy, WeightMode,
+};
 
 create_exception!(
     _native,
@@ -57,7 +60,10 @@ fn raise(py: Python<'_>, error: Error) -> PyErr {
         | InvalidTaskCount
         | TaskCountOverCapacity
         | InvalidEpochCount
-        | InvalidIntervalCount => ConfigError::new_err(message),
+        | InvalidIntervalCount
+        | InvalidInterpolation
+        | InvalidDimension
+        | InvalidEasyPoint => ConfigError::new_err(message),
         WrongEpoch | OutOfOrder | NoRegions | EpochsExhausted => CallOrderError::new_err(message),
         LengthMismatch | EmptyRecord | LengthOverCapacity | NonFiniteScore | TaskOutsideBox | BufferTooSmall | InvalidRegion
         | ScoreOutOfRange | CountOverflow => InvalidInputError::new_err(message),
@@ -102,6 +108,37 @@ fn float_array<'py>(py: Python<'py>, what: &str, value: &Bound<'py, PyAny>) -> P
     converted.cast_into::<PyArrayDyn<f64>>().map_err(|e| bad_argument(py, format!("{what}: {e}")))
 }
 
+/// A ConfigError of the binding's own (arguments that do not go together), kind `bad_argument`.
+fn bad_config(py: Python<'_>, message: String) -> PyErr {
+    let err = ConfigError::new_err(message);
+    let _ = err.value(py).setattr("kind", "bad_argument");
+    err
+}
+
+/// Per-axis values of a box: `value` a number (every axis) or one per axis, as [f64; 3].
+fn per_axis(py: Python<'_>, what: &str, value: &Bound<'_, PyAny>, dim: usize) -> PyResult<[f64; MAX_DIM]> {
+    let array = float_array(py, what, value)?;
+    let readonly = array.try_readonly()?;
+    let values: Vec<f64> = readonly.as_array().iter().copied().collect();
+    let mut out = [0.0; MAX_DIM];
+    match (array.ndim(), values.len()) {
+        (0, 1) => out[..dim].fill(values[0]),
+        (1, n) if n == dim => out[..dim].copy_from_slice(&values),
+        _ => {
+            return Err(bad_config(
+                py,
+                format!("{what} must be a number or {dim} numbers (one per axis of low), not shape {:?}", array.shape()),
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// A box's per-axis values as a Python list of its `dim` axes.
+fn axes_list(values: &[f64; MAX_DIM], dim: usize) -> Vec<f64> {
+    values[..dim].to_vec()
+}
+
 /// The curriculum engine (SPEC §3–§6): `next_tasks(e)`, then `record(e, …)`,
 /// for e = 0, 1, 2, … A refused call raises an `EngineError` subclass and
 /// changes nothing.
@@ -127,15 +164,17 @@ impl Engine {
         self.core.space().dim()
     }
 
-    /// Per-bin values as an array: (bins,) in 1D, (ny, nx) in 2D (bin iy·nx + ix at [iy, ix]).
+    /// Per-bin values as an array: (bins,) in 1D, (ny, nx) in 2D (bin iy·nx + ix at
+    /// [iy, ix]), (nz, ny, nx) in 3D (bin ix + nx·(iy + ny·iz) at [iz, iy, ix]).
     fn per_bin<'py>(&self, py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyAny>> {
         let space = self.core.space();
         let flat = PyArray1::from_slice(py, values);
-        if space.dim() == 1 {
-            return Ok(flat.into_any());
+        let [nx, ny, nz] = space.bins_per_axis();
+        match space.dim() {
+            1 => Ok(flat.into_any()),
+            2 => Ok(flat.reshape([ny, nx])?.into_any()),
+            _ => Ok(flat.reshape([nz, ny, nx])?.into_any()),
         }
-        let (nx, ny) = space.shape();
-        Ok(flat.reshape([ny, nx])?.into_any())
     }
 }
 
@@ -144,20 +183,32 @@ impl Engine {
     /// A fresh engine. Every argument is keyword-only and defaults to the
     /// paper's velocity setting, `rmrl_gts_config_default` of the C ABI:
     /// kind "one_sided_1d", strategy "rmrl_gts", weight_mode "paper",
-    /// tau_min 0.0, tau_max 3.0, bin_width 0.1, delta 0.1, tasks_per_epoch 40,
-    /// n_epoch 200, n_interval 10, seed 0. The names are the Rust `Config`'s.
+    /// interpolation "natural_spline", tau_min 0.0, tau_max 3.0, bin_width
+    /// 0.1, delta 0.1, tasks_per_epoch 40, n_epoch 200, n_interval 10, seed 0.
+    /// The names are the Rust `Config`'s.
+    ///
+    /// kind "box" (SPEC §9) takes `low`, `high` and `easy` (one number per
+    /// axis, 1 to 3 axes), `scale` (default 1 on every axis) and `bin_width`
+    /// (a number for every axis, or one per axis) instead of tau_min and
+    /// tau_max. A box that is one of the paper's spaces is that space, and
+    /// `config` then names it so.
     #[new]
-    #[pyo3(signature = (*, kind=None, strategy=None, weight_mode=None, tau_min=None, tau_max=None, bin_width=None, delta=None,
-                        tasks_per_epoch=None, n_epoch=None, n_interval=None, seed=None))]
+    #[pyo3(signature = (*, kind=None, strategy=None, weight_mode=None, interpolation=None, tau_min=None, tau_max=None, bin_width=None,
+                        low=None, high=None, easy=None, scale=None, delta=None, tasks_per_epoch=None, n_epoch=None, n_interval=None, seed=None))]
     #[allow(clippy::too_many_arguments)] // one keyword per Config field, as Python callers expect
     fn new(
         py: Python<'_>,
         kind: Option<&str>,
         strategy: Option<&str>,
         weight_mode: Option<&str>,
+        interpolation: Option<&str>,
         tau_min: Option<f64>,
         tau_max: Option<f64>,
-        bin_width: Option<f64>,
+        bin_width: Option<&Bound<'_, PyAny>>,
+        low: Option<&Bound<'_, PyAny>>,
+        high: Option<&Bound<'_, PyAny>>,
+        easy: Option<&Bound<'_, PyAny>>,
+        scale: Option<&Bound<'_, PyAny>>,
         delta: Option<f64>,
         tasks_per_epoch: Option<u32>,
         n_epoch: Option<u32>,
@@ -165,19 +216,56 @@ impl Engine {
         seed: Option<u64>,
     ) -> PyResult<Self> {
         let d = Config::paper_velocity();
-        let config = Config {
-            kind: kind.map_or(Ok(d.kind), |k| parse(py, "kind", k))?,
+        let kind: SpaceKind = kind.map_or(Ok(d.kind), |k| parse(py, "kind", k))?;
+        let mut config = Config {
+            kind,
             strategy: strategy.map_or(Ok(d.strategy), |s| parse(py, "strategy", s))?,
             weight_mode: weight_mode.map_or(Ok(d.weight_mode), |w| parse(py, "weight_mode", w))?,
-            tau_min: tau_min.unwrap_or(d.tau_min),
-            tau_max: tau_max.unwrap_or(d.tau_max),
-            bin_width: bin_width.unwrap_or(d.bin_width),
+            interpolation: interpolation.map_or(Ok(d.interpolation), |m| parse(py, "interpolation", m))?,
             delta: delta.unwrap_or(d.delta),
             tasks_per_epoch: tasks_per_epoch.unwrap_or(d.tasks_per_epoch),
             n_epoch: n_epoch.unwrap_or(d.n_epoch),
             n_interval: n_interval.unwrap_or(d.n_interval),
             seed: seed.unwrap_or(d.seed),
+            ..d
         };
+        if kind == SpaceKind::Box {
+            if tau_min.is_some() || tau_max.is_some() {
+                return Err(bad_config(py, "kind 'box' takes low, high and easy, not tau_min and tau_max".into()));
+            }
+            let (Some(low), Some(high), Some(easy)) = (low, high, easy) else {
+                return Err(bad_config(py, "kind 'box' needs low, high and easy (one number per axis)".into()));
+            };
+            let lows = float_array(py, "low", low)?;
+            let dim = lows.len();
+            if lows.ndim() != 1 || !(1..=MAX_DIM).contains(&dim) {
+                return Err(bad_config(py, format!("low must have 1 to {MAX_DIM} numbers, one per axis, not shape {:?}", lows.shape())));
+            }
+            let one = 1.0f64.into_pyobject(py)?.into_any();
+            let width = 0.1f64.into_pyobject(py)?.into_any();
+            config.boxed = BoxSpace {
+                dim: dim as u32,
+                low: per_axis(py, "low", low, dim)?,
+                high: per_axis(py, "high", high, dim)?,
+                easy: per_axis(py, "easy", easy, dim)?,
+                scale: per_axis(py, "scale", scale.unwrap_or(&one), dim)?,
+                bin_width: per_axis(py, "bin_width", bin_width.unwrap_or(&width), dim)?,
+            };
+            (config.tau_min, config.tau_max, config.bin_width) = (0.0, 0.0, 0.0);
+        } else {
+            if low.is_some() || high.is_some() || easy.is_some() || scale.is_some() {
+                return Err(bad_config(
+                    py,
+                    format!("low, high, easy and scale are for kind 'box'; {} takes tau_min and tau_max", kind.name()),
+                ));
+            }
+            config.tau_min = tau_min.unwrap_or(d.tau_min);
+            config.tau_max = tau_max.unwrap_or(d.tau_max);
+            config.bin_width = match bin_width {
+                None => d.bin_width,
+                Some(w) => w.extract::<f64>().map_err(|_| bad_config(py, format!("bin_width of {} is one number", kind.name())))?,
+            };
+        }
         Engine::build(py, config)
     }
 
@@ -189,9 +277,19 @@ impl Engine {
         d.set_item("kind", c.kind.name())?;
         d.set_item("strategy", c.strategy.name())?;
         d.set_item("weight_mode", c.weight_mode.name())?;
-        d.set_item("tau_min", c.tau_min)?;
-        d.set_item("tau_max", c.tau_max)?;
-        d.set_item("bin_width", c.bin_width)?;
+        d.set_item("interpolation", c.interpolation.name())?;
+        if c.kind == SpaceKind::Box {
+            let (b, dim) = (&c.boxed, c.boxed.dim as usize);
+            d.set_item("low", axes_list(&b.low, dim))?;
+            d.set_item("high", axes_list(&b.high, dim))?;
+            d.set_item("easy", axes_list(&b.easy, dim))?;
+            d.set_item("scale", axes_list(&b.scale, dim))?;
+            d.set_item("bin_width", axes_list(&b.bin_width, dim))?;
+        } else {
+            d.set_item("tau_min", c.tau_min)?;
+            d.set_item("tau_max", c.tau_max)?;
+            d.set_item("bin_width", c.bin_width)?;
+        }
         d.set_item("delta", c.delta)?;
         d.set_item("tasks_per_epoch", c.tasks_per_epoch)?;
         d.set_item("n_epoch", c.n_epoch)?;
@@ -212,17 +310,22 @@ impl Engine {
         self.core.awaiting_record()
     }
 
-    /// Coordinates per task: 1 or 2.
+    /// Coordinates per task: 1 to 3.
     #[getter(dim)]
     fn py_dim(&self) -> usize {
         self.dim()
     }
 
-    /// Bins along each axis: (nx,) in 1D, (ny, nx) in 2D, the shape of `f`, `f_bar` and `p`.
+    /// Bins along each axis: (nx,) in 1D, (ny, nx) in 2D, (nz, ny, nx) in 3D, the
+    /// shape of `f`, `f_bar` and `p`.
     #[getter]
     fn bins<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let (nx, ny) = self.core.space().shape();
-        if self.dim() == 1 { PyTuple::new(py, [nx]) } else { PyTuple::new(py, [ny, nx]) }
+        let [nx, ny, nz] = self.core.space().bins_per_axis();
+        match self.dim() {
+            1 => PyTuple::new(py, [nx]),
+            2 => PyTuple::new(py, [ny, nx]),
+            _ => PyTuple::new(py, [nz, ny, nx]),
+        }
     }
 
     /// The tasks of `epoch`, an array of shape (N, dim).
@@ -269,7 +372,7 @@ impl Engine {
         }
         let (tasks, scores) = (tasks.try_readonly()?, scores.try_readonly()?);
         let (coords, scores) = (tasks.as_array(), scores.as_array());
-        let mut points: [Point; MAX_TASKS] = [[0.0; 2]; MAX_TASKS];
+        let mut points: [Point; MAX_TASKS] = [[0.0; MAX_DIM]; MAX_TASKS];
         for (i, point) in points[..n].iter_mut().enumerate() {
             for (k, c) in point[..dim].iter_mut().enumerate() {
                 *c = if shape.len() == 1 { coords[[i]] } else { coords[[i, k]] };
@@ -302,7 +405,7 @@ impl Engine {
         if values.len() != dim {
             return Err(bad_argument(py, format!("task must have {dim} coordinate(s), not {}", values.len())));
         }
-        let mut point = [0.0; 2];
+        let mut point = [0.0; MAX_DIM];
         point[..dim].copy_from_slice(&values);
         Ok(self.core.region_of(point).name())
     }
@@ -373,12 +476,16 @@ impl Engine {
 
     fn __repr__(&self) -> String {
         let c = self.core.config();
+        let space = if c.kind == SpaceKind::Box {
+            let dim = c.boxed.dim as usize;
+            format!("low={:?}, high={:?}, easy={:?}", &c.boxed.low[..dim], &c.boxed.high[..dim], &c.boxed.easy[..dim])
+        } else {
+            format!("tau_min={:?}, tau_max={:?}", c.tau_min, c.tau_max)
+        };
         format!(
-            "Engine(kind={:?}, strategy={:?}, tau_min={:?}, tau_max={:?}, tasks_per_epoch={}, n_epoch={}, seed={}; epoch {}{})",
+            "Engine(kind={:?}, strategy={:?}, {space}, tasks_per_epoch={}, n_epoch={}, seed={}; epoch {}{})",
             c.kind.name(),
             c.strategy.name(),
-            c.tau_min,
-            c.tau_max,
             c.tasks_per_epoch,
             c.n_epoch,
             c.seed,
@@ -400,6 +507,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SnapshotError", py.get_type::<SnapshotError>())?;
     m.add("MAX_TASKS", MAX_TASKS)?;
     m.add("MAX_BINS_PER_AXIS", rmrl_gts_core::MAX_BINS_PER_AXIS)?;
+    m.add("MAX_BINS", rmrl_gts_core::MAX_BINS)?;
+    m.add("MAX_DIM", MAX_DIM)?;
     m.add("MAX_SNAPSHOT_LEN", MAX_SNAPSHOT_LEN)?;
     m.add("SNAPSHOT_VERSION", rmrl_gts_core::SNAPSHOT_VERSION)?;
     m.add("VERSION", rmrl_gts_core::VERSION)?;
@@ -407,6 +516,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SPACE_KINDS", PyTuple::new(py, SpaceKind::NAMES)?)?;
     m.add("STRATEGIES", PyTuple::new(py, Strategy::NAMES)?)?;
     m.add("WEIGHT_MODES", PyTuple::new(py, WeightMode::NAMES)?)?;
+    m.add("INTERPOLATIONS", PyTuple::new(py, Interpolation::NAMES)?)?;
     let mut regions = vec![Region::WHOLE_BOX];
     regions.extend_from_slice(Region::NAMES);
     m.add("REGIONS", PyTuple::new(py, regions)?)?;

@@ -183,7 +183,7 @@ mod learning {
     fn gain(strategy: Strategy) -> (f64, f64) {
         let config = RunConfig { strategy, tasks: 6, episodes: 5, epochs: 10, seed: 0, ..RunConfig::for_env(EnvKind::HalfcheetahVel) };
         let mut state = State::new(config.clone()).unwrap();
-        let tasks: Vec<[f64; 2]> = (0..6).map(|i| [0.25 + 0.5 * i as f64, 0.0]).collect();
+        let tasks: Vec<[f64; 3]> = (0..6).map(|i| [0.25 + 0.5 * i as f64, 0.0, 0.0]).collect();
         let score = |theta: &[rmrl_gts_trainer::numerics::linalg::Real]| {
             let r = evaluate(&config, theta, &tasks, 5, 99).unwrap();
             r.iter().map(|r| r.post).sum::<f64>() / r.len() as f64

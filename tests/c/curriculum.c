@@ -207,10 +207,55 @@ static void bad_input_changes_nothing(void) {
     CHECK(strcmp(rmrl_gts_version(), RMRL_GTS_VERSION_STRING) == 0);
 }
 
+/* A 3D box off its easy point (SPEC §9), as C declares it: three coordinates a
+ * task, its bins per axis, a refused box with its status, and a version-3 snapshot. */
+static void box_curriculum(void) {
+    RmrlGtsBoxConfig c;
+    EXPECT_STATUS(rmrl_gts_box_config_default(&c), RMRL_GTS_OK);
+    const double low[3] = {-1.0, 0.0, 0.0}, high[3] = {2.0, 1.0, 4.0}, easy[3] = {0.0, 0.5, 1.0};
+    const double scale[3] = {1.0, 0.5, 2.0}, width[3] = {0.5, 0.25, 1.0};
+    c.dim = 3;
+    memcpy(c.low, low, sizeof low);
+    memcpy(c.high, high, sizeof high);
+    memcpy(c.easy, easy, sizeof easy);
+    memcpy(c.scale, scale, sizeof scale);
+    memcpy(c.bin_width, width, sizeof width);
+    c.tasks_per_epoch = 24;
+    c.interpolation = RMRL_GTS_INTERPOLATION_PCHIP;
+    RmrlGtsBoxConfig bad = c;
+    bad.easy[2] = 5.0;
+    RmrlGtsEngine *e = NULL;
+    EXPECT_STATUS(rmrl_gts_box_new(&bad, &e), RMRL_GTS_ERR_INVALID_EASY_POINT);
+    CHECK(e == NULL);
+    EXPECT_STATUS(rmrl_gts_box_new(&c, &e), RMRL_GTS_OK);
+    size_t dim = 0, bins[RMRL_GTS_MAX_DIM] = {0};
+    EXPECT_STATUS(rmrl_gts_bins_per_axis(e, &dim, bins), RMRL_GTS_OK);
+    CHECK(dim == 3 && bins[0] == 6 && bins[1] == 4 && bins[2] == 4);
+    double tasks[3 * 24], scores[24];
+    size_t n = 0;
+    for (uint32_t epoch = 0; epoch < 10; epoch++) {
+        EXPECT_STATUS(rmrl_gts_next_tasks(e, epoch, tasks, 24, &n), RMRL_GTS_OK);
+        for (size_t i = 0; i < n; i++) {
+            for (size_t k = 0; k < 3; k++) CHECK(low[k] <= tasks[3 * i + k] && tasks[3 * i + k] <= high[k]);
+            scores[i] = -fabs(tasks[3 * i]) - fabs(tasks[3 * i + 2] - 1.0);
+        }
+        EXPECT_STATUS(rmrl_gts_record(e, epoch, tasks, scores, n), RMRL_GTS_OK);
+    }
+    RmrlGtsBoxConfig back;
+    EXPECT_STATUS(rmrl_gts_get_box_config(e, &back), RMRL_GTS_OK);
+    CHECK(back.dim == 3 && back.interpolation == RMRL_GTS_INTERPOLATION_PCHIP && back.scale[1] == 0.5);
+    static unsigned char snapshot[RMRL_GTS_MAX_BOX_SNAPSHOT_LEN];
+    size_t len = 0;
+    EXPECT_STATUS(rmrl_gts_save(e, snapshot, sizeof snapshot, &len), RMRL_GTS_OK);
+    CHECK(len > 12 && snapshot[8] == 3); /* format version 3, little-endian */
+    rmrl_gts_free(e);
+}
+
 int main(void) {
     caller_memory_curriculum();
     heap_curriculum_with_restore();
     bad_input_changes_nothing();
+    box_curriculum();
     printf("librmrl_gts %s\n", rmrl_gts_version());
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;

@@ -165,6 +165,38 @@ int main() {
         expect(thrown_status([&] { rmrl_gts::Engine small(at, 16, config); }) != RMRL_GTS_OK, "too little memory is refused");
     }
 
+    // A 3D box through the wrapper: its shape, three doubles a task, its config back.
+    {
+        RmrlGtsBoxConfig box = rmrl_gts::default_box_config();
+        box.dim = 3;
+        for (int k = 0; k < 3; ++k) {
+            box.low[k] = 0.0;
+            box.high[k] = 1.0;
+            box.easy[k] = 0.25;
+            box.scale[k] = 1.0;
+            box.bin_width[k] = 0.25;
+        }
+        box.tasks_per_epoch = 8;
+        box.interpolation = RMRL_GTS_INTERPOLATION_LINEAR;
+        rmrl_gts::Engine cube(box);
+        rmrl_gts::Shape s = cube.shape();
+        expect(s.dim == 3 && s.bins_x == 4 && s.bins_y == 4 && s.bins_z == 4, "shape() of a 4 x 4 x 4 box");
+        expect(cube.f().size() == 64 && cube.p().size() == 64, "per-bin queries cover all 64 bins");
+        for (uint32_t epoch = 0; epoch < 4; ++epoch) {
+            std::vector<double> t = cube.next_tasks(epoch);
+            expect(t.size() == 8 * 3, "three doubles a task");
+            cube.record(epoch, t, std::vector<double>(8, -1.0 * epoch));
+        }
+        expect(cube.box_config().interpolation == RMRL_GTS_INTERPOLATION_LINEAR, "box_config() returns the engine's");
+        expect(cube.config().space_kind == RMRL_GTS_SPACE_BOX, "config() names it a box");
+        box.scale[1] = 0.0;
+        std::error_code ec;
+        rmrl_gts::Engine refused(box, ec);
+        expect(!refused.valid() && ec.value() == RMRL_GTS_ERR_INVALID_EASY_POINT, "a bad box sets its error_code");
+        expect(rmrl_gts::Engine::size_for(rmrl_gts::default_box_config()) == rmrl_gts::Engine::size_for(rmrl_gts::default_config()),
+               "the paper's velocity box needs what the paper's velocity config does");
+    }
+
     std::printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

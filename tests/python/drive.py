@@ -27,6 +27,27 @@ class Config(C.Structure):
     ]
 
 
+class BoxConfig(C.Structure):
+    """RmrlGtsBoxConfig (SPEC §9): a box of 1 to 3 axes and the interpolation."""
+
+    _fields_ = [
+        ("low", C.c_double * 3),
+        ("high", C.c_double * 3),
+        ("easy", C.c_double * 3),
+        ("scale", C.c_double * 3),
+        ("bin_width", C.c_double * 3),
+        ("delta", C.c_double),
+        ("seed", C.c_uint64),
+        ("dim", C.c_uint32),
+        ("strategy", C.c_int32),
+        ("weight_mode", C.c_int32),
+        ("interpolation", C.c_int32),
+        ("tasks_per_epoch", C.c_uint32),
+        ("n_epoch", C.c_uint32),
+        ("n_interval", C.c_uint32),
+    ]
+
+
 class Regions(C.Structure):
     _fields_ = [("tau_mean", C.c_double), ("m1", C.c_double), ("m2", C.c_double), ("expansions", C.c_uint32)]
 
@@ -46,6 +67,8 @@ def load(path):
     signatures = {
         "rmrl_gts_config_default": [C.POINTER(Config)],
         "rmrl_gts_new": [C.POINTER(Config), C.POINTER(engine)],
+        "rmrl_gts_box_config_default": [C.POINTER(BoxConfig)],
+        "rmrl_gts_box_new": [C.POINTER(BoxConfig), C.POINTER(engine)],
         "rmrl_gts_next_tasks": [engine, C.c_uint32, C.POINTER(C.c_double), SIZE, C.POINTER(SIZE)],
         "rmrl_gts_record": [engine, C.c_uint32, C.POINTER(C.c_double), C.POINTER(C.c_double), SIZE],
         "rmrl_gts_regions": [engine, C.POINTER(Regions)],

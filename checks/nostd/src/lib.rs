@@ -39,7 +39,7 @@ pub unsafe extern "C" fn rmrl_gts_nostd_probe(score: f64) -> f64 {
     if engine.reset(Config::paper_velocity()).is_err() {
         return f64::NAN;
     }
-    let mut tasks = [[0.0; 2]; 40];
+    let mut tasks = [[0.0; 3]; 40];
     match engine.next_tasks(0) {
         Ok(t) => tasks.copy_from_slice(t),
         Err(_) => return f64::NAN,

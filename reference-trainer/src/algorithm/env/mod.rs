@@ -107,9 +107,9 @@ impl EnvKind {
         match self {
             EnvKind::Navigation => {
                 let axis: Vec<f64> = (0..=24).map(|i| -3.0 + 0.25 * i as f64).collect();
-                axis.iter().flat_map(|&y| axis.iter().map(move |&x| [x, y])).collect()
+                axis.iter().flat_map(|&y| axis.iter().map(move |&x| [x, y, 0.0])).collect()
             }
-            _ => (0..=100).map(|i| [0.05 * i as f64, 0.0]).collect(),
+            _ => (0..=100).map(|i| [0.05 * i as f64, 0.0, 0.0]).collect(),
         }
     }
 }

@@ -39,7 +39,7 @@ mod tests {
 
     #[test]
     fn actions_are_clipped_and_the_reward_is_the_distance_after_the_move() {
-        let mut env = Navigation::new([0.3, -0.4]);
+        let mut env = Navigation::new([0.3, -0.4, 0.0]);
         let mut obs = [9.0; 2];
         env.reset(&mut Pcg32::new(0, 0), &mut obs);
         assert_eq!(obs, [0.0, 0.0]);
@@ -51,7 +51,7 @@ mod tests {
 
     #[test]
     fn done_within_one_hundredth_on_both_axes() {
-        let mut env = Navigation::new([0.095, 0.0]);
+        let mut env = Navigation::new([0.095, 0.0, 0.0]);
         let mut obs = [0.0; 2];
         env.reset(&mut Pcg32::new(0, 0), &mut obs);
         assert!(env.step(&[0.1, 0.005], &mut obs).1);

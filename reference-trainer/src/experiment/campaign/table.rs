@@ -42,7 +42,7 @@ impl Evaluated {
 
     pub(crate) fn curve(&self) -> Result<Vec<CurvePoint>> {
         let space = Space::of(&self.configs[0].engine_config()).map_err(engine("engine config"))?;
-        difficulty_curve(&self.evals, |r| space.difficulty([r.task_x, r.task_y]))
+        difficulty_curve(&self.evals, |r| space.difficulty([r.task_x, r.task_y, 0.0]))
     }
 }
 
