@@ -9,7 +9,10 @@ raises an `EngineError` subclass and leaves the engine unchanged.
 
 from ._native import (
     ERROR_KINDS,
+    INTERPOLATIONS,
+    MAX_BINS,
     MAX_BINS_PER_AXIS,
+    MAX_DIM,
     MAX_SNAPSHOT_LEN,
     MAX_TASKS,
     REGIONS,
@@ -40,12 +43,15 @@ __all__ = [
     "SnapshotError",
     "MAX_TASKS",
     "MAX_BINS_PER_AXIS",
+    "MAX_BINS",
+    "MAX_DIM",
     "MAX_SNAPSHOT_LEN",
     "SNAPSHOT_VERSION",
     "VERSION",
     "SPACE_KINDS",
     "STRATEGIES",
     "WEIGHT_MODES",
+    "INTERPOLATIONS",
     "REGIONS",
     "ERROR_KINDS",
 ]

@@ -11,7 +11,9 @@ __all__ = [
     "Engine",
     "EngineError",
     "InvalidInputError",
+    "MAX_BINS",
     "MAX_BINS_PER_AXIS",
+    "MAX_DIM",
     "MAX_SNAPSHOT_LEN",
     "MAX_TASKS",
     "SNAPSHOT_VERSION",
@@ -20,17 +22,21 @@ __all__ = [
     "SPACE_KINDS",
     "STRATEGIES",
     "WEIGHT_MODES",
+    "INTERPOLATIONS",
     "REGIONS",
     "ERROR_KINDS",
 ]
 
-_SpaceKind = Literal["one_sided_1d", "symmetric_1d", "symmetric_2d"]
+_SpaceKind = Literal["one_sided_1d", "symmetric_1d", "symmetric_2d", "box"]
 _StrategyName = Literal["uniform", "approach1", "approach2", "rmrl_gts"]
 _WeightModeName = Literal["paper", "weighted_mean"]
+_InterpolationName = Literal["natural_spline", "pchip", "linear"]
 _RegionName = Literal["all", "easy", "middle", "difficult"]
 
 MAX_TASKS: int
 MAX_BINS_PER_AXIS: int
+MAX_BINS: int
+MAX_DIM: int
 MAX_SNAPSHOT_LEN: int
 SNAPSHOT_VERSION: int
 VERSION: str
@@ -39,6 +45,7 @@ VERSION: str
 SPACE_KINDS: tuple[_SpaceKind, ...]
 STRATEGIES: tuple[_StrategyName, ...]
 WEIGHT_MODES: tuple[_WeightModeName, ...]
+INTERPOLATIONS: tuple[_InterpolationName, ...]
 REGIONS: tuple[_RegionName, ...]
 ERROR_KINDS: tuple[str, ...]
 
@@ -53,13 +60,21 @@ class CallOrderError(EngineError): ...
 class InvalidInputError(EngineError): ...
 class SnapshotError(EngineError): ...
 
-class _Config(TypedDict):
+class _Config(TypedDict, total=False):
+    """The paper's kinds have tau_min, tau_max and a number bin_width; a box
+    has low, high, easy, scale and bin_width as one number per axis."""
+
     kind: _SpaceKind
     strategy: _StrategyName
     weight_mode: _WeightModeName
+    interpolation: _InterpolationName
     tau_min: float
     tau_max: float
-    bin_width: float
+    bin_width: float | list[float]
+    low: list[float]
+    high: list[float]
+    easy: list[float]
+    scale: list[float]
     delta: float
     tasks_per_epoch: int
     n_epoch: int
@@ -82,9 +97,14 @@ class Engine:
         kind: _SpaceKind | None = None,
         strategy: _StrategyName | None = None,
         weight_mode: _WeightModeName | None = None,
+        interpolation: _InterpolationName | None = None,
         tau_min: float | None = None,
         tau_max: float | None = None,
-        bin_width: float | None = None,
+        bin_width: float | npt.ArrayLike | None = None,
+        low: npt.ArrayLike | None = None,
+        high: npt.ArrayLike | None = None,
+        easy: npt.ArrayLike | None = None,
+        scale: float | npt.ArrayLike | None = None,
         delta: float | None = None,
         tasks_per_epoch: int | None = None,
         n_epoch: int | None = None,
@@ -98,9 +118,9 @@ class Engine:
     @property
     def awaiting_record(self) -> bool: ...
     @property
-    def dim(self) -> Literal[1, 2]: ...
+    def dim(self) -> Literal[1, 2, 3]: ...
     @property
-    def bins(self) -> tuple[int] | tuple[int, int]: ...
+    def bins(self) -> tuple[int] | tuple[int, int] | tuple[int, int, int]: ...
     def next_tasks(self, epoch: int) -> npt.NDArray[np.float64]: ...
     @property
     def tasks(self) -> npt.NDArray[np.float64]: ...

@@ -48,7 +48,7 @@ class CurriculumTaskSampler:
         if engine is not None and config:
             raise TypeError("give an Engine or its keyword arguments, not both")
         self.engine = engine if engine is not None else Engine(**config)
-        self.key = key if key is not None else ("goal" if self.engine.dim == 2 else "velocity")
+        self.key = key if key is not None else ("velocity" if self.engine.dim == 1 else "goal")
         self._tasks: npt.NDArray[np.float64] | None = None
         self._warned_past_schedule = False
 

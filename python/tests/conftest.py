@@ -16,6 +16,7 @@ import drive  # noqa: E402
 KIND_CODES = {"one_sided_1d": 0, "symmetric_1d": 1, "symmetric_2d": 2}
 STRATEGY_CODES = {"uniform": 0, "approach1": 1, "approach2": 2, "rmrl_gts": 3}
 WEIGHT_CODES = {"paper": 0, "weighted_mean": 1}
+INTERPOLATION_CODES = {"natural_spline": 0, "pchip": 1, "linear": 2}
 REGION_CODES = {"all": 0, "easy": 1, "middle": 2, "difficult": 3}
 
 
@@ -24,18 +25,34 @@ class CEngine:
 
     def __init__(self, lib, **config):
         self.lib = lib
-        c = drive.Config()
-        assert lib.rmrl_gts_config_default(C.byref(c)) == 0
-        names = {"kind": ("space_kind", KIND_CODES), "strategy": ("strategy", STRATEGY_CODES), "weight_mode": ("weight_mode", WEIGHT_CODES)}
+        boxed = config.get("kind") == "box"
+        c = drive.BoxConfig() if boxed else drive.Config()
+        assert (lib.rmrl_gts_box_config_default if boxed else lib.rmrl_gts_config_default)(C.byref(c)) == 0
+        names = {
+            "kind": ("space_kind", KIND_CODES),
+            "strategy": ("strategy", STRATEGY_CODES),
+            "weight_mode": ("weight_mode", WEIGHT_CODES),
+            "interpolation": ("interpolation", INTERPOLATION_CODES),
+        }
+        if boxed:
+            config = dict(config)
+            del config["kind"]
+            c.dim = len(config["low"])
+            config.setdefault("scale", [1.0] * c.dim)
+            width = config.get("bin_width", 0.1)
+            config["bin_width"] = [width] * c.dim if isinstance(width, float) else width
         for key, value in config.items():
             if key in names:
                 field, codes = names[key]
                 setattr(c, field, codes[value])
+            elif isinstance(value, list):
+                setattr(c, key, (C.c_double * 3)(*value, *[0.0] * (3 - len(value))))
             else:
                 setattr(c, key, value)
         self.handle = C.c_void_p()
-        self.status = lib.rmrl_gts_new(C.byref(c), C.byref(self.handle))
-        self.dim = 2 if config.get("kind") == "symmetric_2d" else 1
+        new = lib.rmrl_gts_box_new if boxed else lib.rmrl_gts_new
+        self.status = new(C.byref(c), C.byref(self.handle))
+        self.dim = c.dim if boxed else (2 if config.get("kind") == "symmetric_2d" else 1)
         self.n = c.tasks_per_epoch
 
     def message(self, status):
@@ -55,7 +72,7 @@ class CEngine:
         return self.lib.rmrl_gts_record(self.handle, epoch, ptr(tasks), ptr(scores), len(scores))
 
     def per_bin(self, name, *args):
-        out = np.empty(64 * 64)
+        out = np.empty(4096)
         count = drive.SIZE()
         status = getattr(self.lib, name)(self.handle, *args, out.ctypes.data_as(C.POINTER(C.c_double)), out.size, C.byref(count))
         assert status == 0, self.message(status)

@@ -4,6 +4,7 @@ message and an unchanged engine, snapshots, pickling and copies."""
 import copy
 import pickle
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -147,24 +148,33 @@ def test_the_name_tables_come_from_the_core_and_match_the_stubs():
     from rmrl_gts import _native
 
     assert rmrl_gts.STRATEGIES == ("uniform", "approach1", "approach2", "rmrl_gts")
-    assert rmrl_gts.SPACE_KINDS == ("one_sided_1d", "symmetric_1d", "symmetric_2d")
+    assert rmrl_gts.SPACE_KINDS == ("one_sided_1d", "symmetric_1d", "symmetric_2d", "box")
     assert rmrl_gts.WEIGHT_MODES == ("paper", "weighted_mean")
+    assert rmrl_gts.INTERPOLATIONS == ("natural_spline", "pchip", "linear")
     assert rmrl_gts.REGIONS == ("all", "easy", "middle", "difficult")
     stub = (Path(_native.__file__).parent / "_native.pyi").read_text()
     for alias, names in [
         ("_SpaceKind", rmrl_gts.SPACE_KINDS),
         ("_StrategyName", rmrl_gts.STRATEGIES),
         ("_WeightModeName", rmrl_gts.WEIGHT_MODES),
+        ("_InterpolationName", rmrl_gts.INTERPOLATIONS),
         ("_RegionName", rmrl_gts.REGIONS),
     ]:
         assert f"{alias} = Literal[{', '.join(repr(n).replace(chr(39), chr(34)) for n in names)}]" in stub, alias
     # Every name of each table makes an engine; every kind is distinct snake case.
+    spaces: dict[str, dict[str, Any]] = {
+        "one_sided_1d": dict(tau_min=0.0, tau_max=1.0),
+        "symmetric_1d": dict(tau_min=-1.0, tau_max=1.0),
+        "symmetric_2d": dict(tau_min=-1.0, tau_max=1.0),
+        "box": dict(low=[0.5, 0.0], high=[1.5, 1.0], easy=[0.5, 0.2]),
+    }
     for kind in rmrl_gts.SPACE_KINDS:
-        box = dict(tau_min=0.0, tau_max=1.0) if kind == "one_sided_1d" else dict(tau_min=-1.0, tau_max=1.0)
         for strategy in rmrl_gts.STRATEGIES:
             for mode in rmrl_gts.WEIGHT_MODES:
-                engine = rmrl_gts.Engine(kind=kind, strategy=strategy, weight_mode=mode, **box)
-                assert engine.config["strategy"] == strategy and engine.config["kind"] == kind
+                for fill in rmrl_gts.INTERPOLATIONS:
+                    engine = rmrl_gts.Engine(kind=kind, strategy=strategy, weight_mode=mode, interpolation=fill, **spaces[kind])
+                    assert engine.config["strategy"] == strategy and engine.config["kind"] == kind
+                    assert engine.config["interpolation"] == fill
     kinds = rmrl_gts.ERROR_KINDS
     assert len(set(kinds)) == len(kinds) and all(k.replace("_", "").isalpha() and k.islower() for k in kinds)
     assert {"wrong_epoch", "out_of_order", "invalid_region", "epochs_exhausted"} <= set(kinds)

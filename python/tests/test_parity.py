@@ -51,6 +51,7 @@ def test_defaults_are_the_c_abis_default_config(clib):
             "kind": "one_sided_1d",
             "strategy": "rmrl_gts",
             "weight_mode": "paper",
+            "interpolation": "natural_spline",
             "tau_min": 0.0,
             "tau_max": 3.0,
             "bin_width": 0.1,
