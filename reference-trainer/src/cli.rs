@@ -11,7 +11,7 @@ use crate::experiment::training::{self, Overrides, TrainRequest};
 use crate::experiment::verify;
 use crate::numerics::simd::SimdPath;
 use clap::{Args, Parser, Subcommand};
-use rmrl_gts_core::{Named, Strategy, WeightMode};
+use rmrl_gts_core::{Interpolation, Named, Strategy, WeightMode};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -120,6 +120,9 @@ pub struct TrainArgs {
     /// How a bin's scores are weighted by epoch (default: paper).
     #[arg(long, value_parser = named::<WeightMode>())]
     pub weight_mode: Option<WeightMode>,
+    /// How bins without records are filled (default: natural_spline, the paper's).
+    #[arg(long, value_parser = named::<Interpolation>())]
+    pub interpolation: Option<Interpolation>,
     /// N_epoch.
     #[arg(long)]
     pub epochs: Option<u32>,
@@ -216,6 +219,7 @@ impl TrainArgs {
                 env: self.env,
                 strategy: self.strategy,
                 weight_mode: self.weight_mode,
+                interpolation: self.interpolation,
                 epochs: self.epochs,
                 tasks: self.tasks,
                 episodes: self.episodes,

@@ -11,7 +11,7 @@ use crate::experiment::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, p
 use crate::train::config::RunConfig;
 use crate::train::config::{Label, by_name};
 use crate::train::eval::EvalRecord;
-use rmrl_gts_core::{Strategy, WeightMode};
+use rmrl_gts_core::{Interpolation, Strategy, WeightMode};
 use serde::Serialize;
 
 /// Where no test velocity up to 5.0 scores below 0, "the smallest v with a
@@ -249,7 +249,9 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report> {
     let (base_seeds, cand_seeds) = (per_seed(&baseline), per_seed(&candidate));
     // The paper's claims are on RMRL-GTS with its epoch weights: its tables against
     // MAML, Fig. 6 against MAML and each approach alone. Other pairs get the statistics only.
-    let rmrl_gts = candidate_strategy == Strategy::RmrlGts && candidate.iter().all(|(c, _)| c.weight_mode == WeightMode::Paper);
+    // (and the natural spline: the interpolations of SPEC §9 are not the paper's).
+    let rmrl_gts = candidate_strategy == Strategy::RmrlGts
+        && candidate.iter().all(|(c, _)| c.weight_mode == WeightMode::Paper && c.interpolation == Interpolation::NaturalSpline);
     let applies = |claim: &Claim| {
         rmrl_gts
             && match claim {

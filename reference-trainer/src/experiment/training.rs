@@ -15,7 +15,7 @@ use crate::train::config::Label;
 use crate::train::config::RunConfig;
 use crate::train::state::{Checkpoint, EpochRecord, State, TaskRecord, run_epoch};
 use rmrl_gts_core::Space;
-use rmrl_gts_core::{Strategy, WeightMode};
+use rmrl_gts_core::{Interpolation, Strategy, WeightMode};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -26,6 +26,7 @@ pub struct Overrides {
     pub env: Option<EnvKind>,
     pub strategy: Option<Strategy>,
     pub weight_mode: Option<WeightMode>,
+    pub interpolation: Option<Interpolation>,
     pub epochs: Option<u32>,
     pub tasks: Option<u32>,
     pub episodes: Option<usize>,
@@ -67,7 +68,7 @@ fn with_options(args: &Overrides, mut c: RunConfig) -> RunConfig {
     macro_rules! set {
         ($($field:ident),*) => { $(if let Some(v) = args.$field.clone() { c.$field = v; })* };
     }
-    set!(env, strategy, weight_mode, epochs, tasks, episodes, horizon, half_width, seed, checkpoint_every);
+    set!(env, strategy, weight_mode, interpolation, epochs, tasks, episodes, horizon, half_width, seed, checkpoint_every);
     c
 }
 

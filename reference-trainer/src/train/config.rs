@@ -3,7 +3,7 @@
 use crate::algorithm::env::EnvKind;
 use crate::algorithm::maml::Hyper;
 use crate::error::{Error, Result, engine, invalid};
-use rmrl_gts_core::{Config, Strategy, WeightMode};
+use rmrl_gts_core::{Config, Interpolation, Strategy, WeightMode};
 use serde::{Deserialize, Serialize};
 
 /// The name the paper's figures give a strategy.
@@ -51,6 +51,11 @@ pub struct RunConfig {
     /// How a bin's scores are weighted by epoch.
     #[serde(with = "by_name")]
     pub weight_mode: WeightMode,
+    /// How bins without records are filled (SPEC §9): the paper's natural spline,
+    /// `pchip` or `linear`. Left out of a written config when it is the paper's, so
+    /// configs written before the field existed read and write back unchanged.
+    #[serde(with = "by_name", skip_serializing_if = "is_natural_spline")]
+    pub interpolation: Interpolation,
     /// N_epoch: meta-iterations, and the length of Approach I's schedule.
     pub epochs: u32,
     /// N: tasks per epoch.
@@ -69,12 +74,17 @@ pub struct RunConfig {
     pub hyper: Hyper,
 }
 
+fn is_natural_spline(mode: &Interpolation) -> bool {
+    *mode == Interpolation::NaturalSpline
+}
+
 impl Default for RunConfig {
     fn default() -> Self {
         RunConfig {
             env: EnvKind::Navigation,
             strategy: Strategy::RmrlGts,
             weight_mode: WeightMode::Paper,
+            interpolation: Interpolation::NaturalSpline,
             epochs: 200,
             tasks: 20,
             episodes: 20,
@@ -146,6 +156,7 @@ impl RunConfig {
         Config {
             strategy: self.strategy,
             weight_mode: self.weight_mode,
+            interpolation: self.interpolation,
             bin_width: self.bin_width,
             delta: self.delta,
             tasks_per_epoch: self.tasks,
@@ -172,5 +183,12 @@ mod tests {
         // A written config reads back to itself.
         let text = toml::to_string_pretty(&c).unwrap();
         assert_eq!(RunConfig::from_toml(&text).unwrap(), c);
+        // The interpolation: by name, written only when it is not the paper's.
+        assert!(!text.contains("interpolation"));
+        let pchip = RunConfig::from_toml("interpolation = \"pchip\"").unwrap();
+        assert_eq!((pchip.interpolation, pchip.engine_config().interpolation), (Interpolation::Pchip, Interpolation::Pchip));
+        assert!(toml::to_string_pretty(&pchip).unwrap().contains("interpolation = \"pchip\""));
+        let unknown = RunConfig::from_toml("interpolation = \"cubic\"").unwrap_err().to_string();
+        assert!(unknown.contains("natural_spline, pchip, linear") || unknown.contains("natural_spline`, `pchip`"), "{unknown}");
     }
 }
