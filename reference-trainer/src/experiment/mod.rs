@@ -6,6 +6,7 @@
 //! below it.
 
 pub mod campaign;
+pub mod curriculum;
 pub mod evaluation;
 pub mod io;
 pub mod metrics;

@@ -351,6 +351,16 @@ pub type TrainingCurve = (String, Vec<(f64, f64, f64, f64)>);
 
 /// Arms' training curves, each a line with its band of seeds.
 pub fn training_curves(series: &[TrainingCurve], title: &str, stem: &Path) -> PlotResult {
+    band_curves(series, "training return after adaptation", SeriesLabelPosition::LowerRight, title, stem)
+}
+
+/// Per arm, the running count of epochs whose p = 0 fell on never-sampled bins
+/// only, against the epoch: seed mean, with the seeds' range as a band.
+pub fn overshoot_curves(series: &[TrainingCurve], title: &str, stem: &Path) -> PlotResult {
+    band_curves(series, "epochs so far with p = 0 on never-sampled bins only", SeriesLabelPosition::UpperLeft, title, stem)
+}
+
+fn band_curves(series: &[TrainingCurve], y_desc: &str, legend: SeriesLabelPosition, title: &str, stem: &Path) -> PlotResult {
     let mut lines = Vec::new();
     let mut bands = Vec::new();
     for (i, (label, points)) in series.iter().enumerate() {
@@ -358,16 +368,7 @@ pub fn training_curves(series: &[TrainingCurve], title: &str, stem: &Path) -> Pl
         lines.push(Line::solid(label.clone(), color, points.iter().map(|p| (p.0, p.1)).collect()));
         bands.push(Band { color, points: points.iter().map(|p| (p.0, p.2, p.3)).collect() });
     }
-    let chart = LineChart {
-        title,
-        x_desc: "epoch",
-        y_desc: "training return after adaptation",
-        lines,
-        shade_x: None,
-        bands,
-        legend: SeriesLabelPosition::LowerRight,
-        markers: false,
-    };
+    let chart = LineChart { title, x_desc: "epoch", y_desc, lines, shade_x: None, bands, legend, markers: false };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
 

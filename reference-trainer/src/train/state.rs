@@ -20,6 +20,10 @@ pub struct TaskRecord {
     pub epoch: u32,
     pub task_x: f64,
     pub task_y: f64,
+    /// The third coordinate of a 3D task; no column at all for 1D and 2D tasks,
+    /// so their files are as they always were.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_z: Option<f64>,
     /// Mean return of the train episodes (policy θ, before adaptation).
     pub pre: f64,
     /// Mean return of the valid episodes (policy θ', after adaptation): the engine's score.
@@ -208,7 +212,8 @@ fn task_step(
     let valid =
         sample(kind, policy, &inner.adapted, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Valid));
     sampling += clock.elapsed();
-    let record = TaskRecord { epoch, task_x: task[0], task_y: task[1], pre: inner.train.mean_return(), post: valid.mean_return() };
+    let record =
+        TaskRecord { epoch, task_x: task[0], task_y: task[1], task_z: None, pre: inner.train.mean_return(), post: valid.mean_return() };
     let times = TaskTimes { sampling, physics: inner.train.env_time + valid.env_time, inner: inner_time };
     let step = TaskStep::new(policy, inner, valid, h);
     for (fitted, episodes) in [(step.inner.baseline_fitted, "train"), (step.valid_baseline_fitted, "valid")] {

@@ -6,12 +6,13 @@ use super::plan::{Figure, Plan, PlannedRun};
 use super::table::Evaluated;
 use super::{Progress, progress};
 use crate::error::invalid;
+use crate::experiment::curriculum::unsampled_p_zero;
 use crate::experiment::io::{Result, io, read_csv, write_atomic};
 use crate::experiment::plots;
 use crate::experiment::run_dir::RunFiles;
 use crate::experiment::training::training_figures;
 use crate::train::config::Label;
-use crate::train::state::EpochRecord;
+use crate::train::state::{EpochRecord, TaskRecord};
 use std::fs;
 use std::path::Path;
 
@@ -190,6 +191,70 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
             let (title, line) = titled(title, &partial_note(plan, arms, names)?);
             plots::training_curves(&series, &title, &dir.join(name))?;
             lines.push(format!("{line}: ![{name}](figures/{name}.png)"));
+            lines.extend(notes);
+        }
+        Figure::Overshoot { name, title, arms: names } => {
+            let (mut series, mut notes, mut table) = (Vec::new(), Vec::new(), String::from("arm,seed,epochs,epochs_p_zero_unsampled\n"));
+            for arm in names {
+                let a = index(arm)?;
+                let mut per_seed = Vec::new();
+                for run in runs.iter().filter(|r| r.arm == a) {
+                    if !matches!(progress(run, plan)?, Progress::Trained | Progress::Evaluated) {
+                        continue;
+                    }
+                    let records = read_csv::<TaskRecord>(&RunFiles::new(&run.dir).training)?;
+                    let flags = unsampled_p_zero(&run.config, &records)?;
+                    let hits = flags.iter().filter(|&&f| f).count();
+                    table.push_str(&format!("{arm},{},{},{hits}\n", run.config.seed, flags.len()));
+                    per_seed.push((run.config.seed, flags));
+                }
+                if per_seed.is_empty() {
+                    continue;
+                }
+                let n = per_seed.iter().map(|(_, f)| f.len()).min().unwrap_or(0);
+                let running: Vec<Vec<f64>> = per_seed
+                    .iter()
+                    .map(|(_, flags)| {
+                        let mut count = 0.0;
+                        flags[..n]
+                            .iter()
+                            .map(|&hit| {
+                                count += f64::from(u8::from(hit));
+                                count
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let band = (0..n)
+                    .map(|e| {
+                        let at: Vec<f64> = running.iter().map(|s| s[e]).collect();
+                        let mean = at.iter().sum::<f64>() / at.len() as f64;
+                        (
+                            e as f64,
+                            mean,
+                            at.iter().copied().fold(f64::INFINITY, f64::min),
+                            at.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                        )
+                    })
+                    .collect();
+                let counts: Vec<String> =
+                    per_seed.iter().map(|(seed, f)| format!("seed {seed}: {}", f.iter().filter(|&&x| x).count())).collect();
+                let total: usize = per_seed.iter().map(|(_, f)| f.iter().filter(|&&x| x).count()).sum();
+                let epochs: usize = per_seed.iter().map(|(_, f)| f.len()).sum();
+                notes.push(format!(
+                    "{}: p = 0 fell only on bins no task had been drawn in, a maximum the fill made up, after {total} of {epochs} epochs ({}).",
+                    plan.label(a),
+                    counts.join(", ")
+                ));
+                series.push((format!("{} ({})", plan.label(a), plots::seeds(per_seed.len())), band));
+            }
+            if series.is_empty() {
+                return Ok(lines);
+            }
+            let (title, line) = titled(title, &partial_note(plan, arms, names)?);
+            plots::overshoot_curves(&series, &title, &dir.join(name))?;
+            write_atomic(&dir.join(format!("{name}.csv")), table.as_bytes())?;
+            lines.push(format!("{line}: ![{name}](figures/{name}.png) (per run: [figures/{name}.csv](figures/{name}.csv))"));
             lines.extend(notes);
         }
     }

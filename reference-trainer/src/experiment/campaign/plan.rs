@@ -71,22 +71,29 @@ pub enum Figure {
     /// The arms' training return after adaptation (epochs.csv) against the epoch,
     /// seed mean and range, with where its running mean peaks and how far it falls after.
     Training { name: String, title: String, arms: Vec<String> },
+    /// How many epochs so far gave p = 0 only to bins no task had been drawn in
+    /// (recomputed from training.csv: [`crate::experiment::curriculum`]), seed mean and range.
+    Overshoot { name: String, title: String, arms: Vec<String> },
 }
 
 impl Figure {
     pub(crate) fn name(&self) -> &str {
         match self {
-            Figure::Samples { name, .. } | Figure::Overlay { name, .. } | Figure::Epochs { name, .. } | Figure::Training { name, .. } => {
-                name
-            }
+            Figure::Samples { name, .. }
+            | Figure::Overlay { name, .. }
+            | Figure::Epochs { name, .. }
+            | Figure::Training { name, .. }
+            | Figure::Overshoot { name, .. } => name,
         }
     }
 
     pub(crate) fn arms(&self) -> &[String] {
         match self {
-            Figure::Samples { arms, .. } | Figure::Overlay { arms, .. } | Figure::Epochs { arms, .. } | Figure::Training { arms, .. } => {
-                arms
-            }
+            Figure::Samples { arms, .. }
+            | Figure::Overlay { arms, .. }
+            | Figure::Epochs { arms, .. }
+            | Figure::Training { arms, .. }
+            | Figure::Overshoot { arms, .. } => arms,
         }
     }
 }
