@@ -54,7 +54,7 @@ pub use error::Error;
 pub use names::Named;
 pub use rng::Pcg32;
 pub use schedule::{Region, Regions, Schedule};
-pub use snapshot::{MAX_PAPER_SNAPSHOT_LEN, MAX_SNAPSHOT_LEN, SNAPSHOT_VERSION};
+pub use snapshot::{MAX_PAPER_SNAPSHOT_LEN, MAX_SNAPSHOT_LEN, OLDEST_SNAPSHOT_VERSION, SNAPSHOT_VERSION};
 pub use space::Space;
 pub use spline::Interpolation;
 

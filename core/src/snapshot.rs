@@ -25,7 +25,7 @@ const MAGIC: [u8; 8] = *b"RMRLGTS\0";
 pub const SNAPSHOT_VERSION: u32 = 3;
 
 /// The oldest format version this build reads.
-const OLDEST_VERSION: u32 = 2;
+pub const OLDEST_SNAPSHOT_VERSION: u32 = 2;
 
 const HEADER_LEN_V2: usize = 8 + 4 + 4 + 4 * 8 + 3 * 4 + 8 + 2 * 8 + 4 + 1 + 1 + 8 + 4 + 4;
 /// Version 3's box: its dimension, then low, high, easy, scale and bin width per axis.
@@ -267,7 +267,7 @@ impl<'a> Checked<'a> {
             return Err(Error::BadSnapshot);
         }
         let version = r.u32()?;
-        if !(OLDEST_VERSION..=SNAPSHOT_VERSION).contains(&version) {
+        if !(OLDEST_SNAPSHOT_VERSION..=SNAPSHOT_VERSION).contains(&version) {
             return Err(Error::SnapshotVersion);
         }
         let body = bytes.len().checked_sub(CHECKSUM_LEN).ok_or(Error::BadSnapshot)?;

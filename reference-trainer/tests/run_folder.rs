@@ -111,7 +111,7 @@ fn resuming_a_checkpoint_of_an_older_engine_says_so_in_one_line() {
     let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err();
     assert!(matches!(error.root(), Error::Run(_)), "{error:?}");
     let error = error.to_string();
-    assert!(error.contains("snapshot format version 1, this build reads version 2"), "{error}");
+    assert!(error.contains("snapshot format version 1, this build reads versions 2 to 3"), "{error}");
     assert!(!error.contains('\n'), "{error}");
     // A snapshot that is not hex (here a non-ASCII character) is an error, not a panic.
     checkpoint["engine"] = serde_json::Value::String(format!("é{}", &hex[2..]));
@@ -119,4 +119,27 @@ fn resuming_a_checkpoint_of_an_older_engine_says_so_in_one_line() {
     let error = train(&TrainRequest { resume: true, ..tiny(dir.clone()) }).unwrap_err().to_string();
     assert!(error.contains("the snapshot is not hex"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_3d_navigation_run_records_three_coordinates_a_task() {
+    use rmrl_gts_trainer::algorithm::env::EnvKind;
+    let dir = std::env::temp_dir().join(format!("rmrl-gts-3d-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let files = RunFiles::new(&dir);
+    let mut request = tiny(dir.clone());
+    request.overrides.env = Some(EnvKind::Navigation3d);
+    let state = train(&request).unwrap();
+    assert_eq!(state.epoch, 4);
+    let training = std::fs::read_to_string(&files.training).unwrap();
+    assert_eq!(training.lines().next(), Some("epoch,task_x,task_y,task_z,pre,post"));
+    // Epoch 0 is the 4-task grid of SPEC §9 (4 = 1 · 2 · 2: 2 cells on x and y, 1 on z, at z = 0.25).
+    let first: Vec<f64> = training.lines().nth(1).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(&first[..4], &[0.0, 0.0, -0.25, 0.25]);
+    let records = eval(&quick(&dir, None)).unwrap();
+    assert!(records.iter().all(|r| r.task_z.is_some()) && records.len() == (9 * 9 * 7usize).div_ceil(25));
+    let summary = std::fs::read_to_string(&files.summary).unwrap();
+    assert!(summary.contains("mean_post_in_box"), "{summary}");
+    assert!(std::fs::read_to_string(&files.eval).unwrap().starts_with("task_x,task_y,task_z,pre,post"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,7 +5,12 @@
 use crate::algorithm::env::EnvKind;
 use crate::error::{Error, invalid};
 use crate::experiment::io::{Result, io, read_csv, write_atomic, write_csv, write_json};
-use crate::experiment::metrics::{SeedBand, average_over_seeds, navigation_summary, velocity_summary};
+use crate::experiment::metrics::{
+    SeedBand, average_over_seeds, difficulty_curve, goal_difficulty, navigation_3d_summary, navigation_summary, velocity_summary,
+};
+
+/// The x axis of 3D navigation's score curves.
+pub(crate) const GOAL_3D: &str = "goal difficulty max(|x|, |y|, |z|)";
 use crate::experiment::plots;
 use crate::experiment::report;
 use crate::experiment::run_dir::{RunFiles, RunLock, finished, load_checkpoint};
@@ -51,7 +56,7 @@ pub(crate) fn eval_held(_held: &RunLock, request: &EvalRequest) -> Result<Vec<Ev
     if !request.allow_unfinished {
         finished(&files, &state)?;
     }
-    let tasks: Vec<_> = config.env.test_tasks().into_iter().step_by(request.stride.max(1)).collect();
+    let tasks: Vec<_> = config.env.test_tasks(config.half_width).into_iter().step_by(request.stride.max(1)).collect();
     let seed = request.seed.unwrap_or(config.seed);
     if request.episodes == Some(0) {
         return Err(invalid!("--episodes must be at least 1"));
@@ -64,6 +69,24 @@ pub(crate) fn eval_held(_held: &RunLock, request: &EvalRequest) -> Result<Vec<Ev
             let summary = navigation_summary(&records, config.half_width);
             let title = format!("{}, L = {}, after adaptation (mean {:.2})", config.strategy.label(), config.half_width, summary.mean_post);
             plots::navigation_heatmap(&records, config.half_width, &title, &files.heatmap)?;
+            write_json(&files.summary, &summary)?;
+        }
+        EnvKind::Navigation3d => {
+            let summary = navigation_3d_summary(config.half_width, &records);
+            let title = format!(
+                "3D navigation, {}, seed {}, after adaptation (mean {:.2})",
+                config.strategy.label(),
+                config.seed,
+                summary.mean_post
+            );
+            let curve = difficulty_curve(std::slice::from_ref(&records), goal_difficulty)?;
+            plots::score_curves(
+                &[(config.strategy.label().into(), curve)],
+                GOAL_3D,
+                (0.0, 1.5 * config.half_width),
+                &title,
+                &files.scores,
+            )?;
             write_json(&files.summary, &summary)?;
         }
         _ => {
@@ -124,6 +147,12 @@ pub fn aggregate_runs(runs: &[PathBuf], out: &Path, label: Option<&str>, allow_u
         EnvKind::Navigation => {
             write_json(&files.summary, &navigation_summary(&mean, config.half_width))?;
             plots::navigation_heatmap(&mean, config.half_width, &title, &files.heatmap)
+        }
+        EnvKind::Navigation3d => {
+            write_json(&files.summary, &navigation_3d_summary(config.half_width, &mean))?;
+            let curve = difficulty_curve(&evals, goal_difficulty)?;
+            let label = label.unwrap_or(config.strategy.label()).to_string();
+            plots::score_curves(&[(label, curve)], GOAL_3D, (0.0, 1.5 * config.half_width), &title, &files.scores)
         }
         _ => {
             write_json(&files.summary, &velocity_summary(&mean))?;

@@ -2,6 +2,7 @@
 //! velocity benchmarks' scores against v, and the averages over seeds that
 //! come before every metric.
 
+use crate::algorithm::env::navigation_3d_box;
 use crate::error::{Result, invalid};
 use crate::train::eval::EvalRecord;
 use serde::{Deserialize, Serialize};
@@ -19,10 +20,30 @@ pub struct NavigationSummary {
 }
 
 pub fn navigation_summary(records: &[EvalRecord], half_width: f64) -> NavigationSummary {
+    navigation_summary_in(records, |r| r.task_x.abs() <= half_width + 1e-9 && r.task_y.abs() <= half_width + 1e-9)
+}
+
+/// 3D navigation's means, "in the box" being its goal box
+/// ([`navigation_3d_box`]), ends included.
+pub fn navigation_3d_summary(half_width: f64, records: &[EvalRecord]) -> NavigationSummary {
+    let b = navigation_3d_box(half_width, 0.1);
+    navigation_summary_in(records, |r| {
+        let t = [r.task_x, r.task_y, r.task_z.unwrap_or(0.0)];
+        (0..3).all(|i| b.low[i] - 1e-9 <= t[i] && t[i] <= b.high[i] + 1e-9)
+    })
+}
+
+/// A navigation goal's difficulty, its Chebyshev distance from the start:
+/// max(|x|, |y|) in 2D, max(|x|, |y|, |z|) in 3D (whose easy point is the start, scale 1).
+pub fn goal_difficulty(r: &EvalRecord) -> f64 {
+    r.task_x.abs().max(r.task_y.abs()).max(r.task_z.map_or(0.0, f64::abs))
+}
+
+/// The same means with the training box `inside` (3D navigation's box).
+pub fn navigation_summary_in(records: &[EvalRecord], inside: impl Fn(&EvalRecord) -> bool) -> NavigationSummary {
     let mean = |rs: &[&EvalRecord], f: fn(&EvalRecord) -> f64| rs.iter().map(|r| f(r)).sum::<f64>() / rs.len().max(1) as f64;
     let all: Vec<&EvalRecord> = records.iter().collect();
-    let inside: Vec<&EvalRecord> =
-        records.iter().filter(|r| r.task_x.abs() <= half_width + 1e-9 && r.task_y.abs() <= half_width + 1e-9).collect();
+    let inside: Vec<&EvalRecord> = records.iter().filter(|r| inside(r)).collect();
     NavigationSummary {
         tasks: records.len(),
         mean_post: mean(&all, |r| r.post),
@@ -114,6 +135,8 @@ pub fn velocity_summary(records: &[EvalRecord]) -> VelocitySummary {
 pub struct SeedBand {
     pub task_x: f64,
     pub task_y: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_z: Option<f64>,
     pub pre: f64,
     pub post: f64,
     pub post_min: f64,
@@ -122,7 +145,9 @@ pub struct SeedBand {
 
 pub fn average_over_seeds(runs: &[Vec<EvalRecord>]) -> Result<Vec<SeedBand>> {
     let first = runs.first().ok_or_else(|| invalid!("no runs"))?;
-    if runs.iter().any(|r| r.len() != first.len() || r.iter().zip(first).any(|(a, b)| (a.task_x, a.task_y) != (b.task_x, b.task_y))) {
+    if runs.iter().any(|r| {
+        r.len() != first.len() || r.iter().zip(first).any(|(a, b)| (a.task_x, a.task_y, a.task_z) != (b.task_x, b.task_y, b.task_z))
+    }) {
         return Err(invalid!("the runs were evaluated on different tasks"));
     }
     let n = runs.len() as f64;
@@ -132,6 +157,7 @@ pub fn average_over_seeds(runs: &[Vec<EvalRecord>]) -> Result<Vec<SeedBand>> {
             SeedBand {
                 task_x: first[i].task_x,
                 task_y: first[i].task_y,
+                task_z: first[i].task_z,
                 pre: runs.iter().map(|r| r[i].pre).sum::<f64>() / n,
                 post: posts.clone().sum::<f64>() / n,
                 post_min: posts.clone().fold(f64::INFINITY, f64::min),
@@ -143,7 +169,7 @@ pub fn average_over_seeds(runs: &[Vec<EvalRecord>]) -> Result<Vec<SeedBand>> {
 
 impl SeedBand {
     pub fn mean(&self) -> EvalRecord {
-        EvalRecord { task_x: self.task_x, task_y: self.task_y, pre: self.pre, post: self.post }
+        EvalRecord { task_x: self.task_x, task_y: self.task_y, task_z: self.task_z, pre: self.pre, post: self.post }
     }
 }
 
@@ -207,7 +233,7 @@ mod tests {
 
     #[test]
     fn navigation_summary_worked_by_hand() {
-        let r = |x: f64, y: f64, pre: f64, post: f64| EvalRecord { task_x: x, task_y: y, pre, post };
+        let r = |x: f64, y: f64, pre: f64, post: f64| EvalRecord { task_x: x, task_y: y, task_z: None, pre, post };
         let records = [r(0.0, 0.0, -10.0, -4.0), r(0.5, -0.5, -20.0, -8.0), r(2.0, 0.0, -60.0, -30.0)];
         let s = navigation_summary(&records, 0.5);
         assert_eq!((s.tasks, s.mean_post, s.mean_pre), (3, -14.0, -30.0));
@@ -245,16 +271,16 @@ mod tests {
 
     #[test]
     fn averaging_over_seeds_comes_before_the_metrics() {
-        let r = |post: f64| vec![EvalRecord { task_x: 0.5, task_y: 0.0, pre: 0.0, post }];
+        let r = |post: f64| vec![EvalRecord { task_x: 0.5, task_y: 0.0, task_z: None, pre: 0.0, post }];
         let band = average_over_seeds(&[r(1.0), r(3.0), r(8.0)]).unwrap();
         assert_eq!((band[0].post, band[0].post_min, band[0].post_max), (4.0, 1.0, 8.0));
-        let other = vec![EvalRecord { task_x: 0.55, task_y: 0.0, pre: 0.0, post: 1.0 }];
+        let other = vec![EvalRecord { task_x: 0.55, task_y: 0.0, task_z: None, pre: 0.0, post: 1.0 }];
         assert!(average_over_seeds(&[r(1.0), other]).is_err());
     }
 
     #[test]
     fn a_difficulty_curve_averages_each_ring_within_a_run_then_over_runs() {
-        let r = |x: f64, y: f64, post: f64| EvalRecord { task_x: x, task_y: y, pre: 2.0 * post, post };
+        let r = |x: f64, y: f64, post: f64| EvalRecord { task_x: x, task_y: y, task_z: None, pre: 2.0 * post, post };
         let ring = |x: &EvalRecord| x.task_x.abs().max(x.task_y.abs());
         // Run A: ring 0 scores −1; ring 1 scores −2 and −4 (mean −3). Run B: −3; −6 and −8 (mean −7).
         let a = vec![r(0.0, 0.0, -1.0), r(1.0, 0.0, -2.0), r(0.0, -1.0, -4.0)];

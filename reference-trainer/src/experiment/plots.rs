@@ -444,7 +444,7 @@ pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem
     {
         area.fill(&WHITE).map_err(err)?;
         let (main, bar) = area.split_horizontally(780);
-        let y_of = |r: &TaskRecord| space.difficulty([r.task_x, r.task_y, 0.0]);
+        let y_of = |r: &TaskRecord| space.difficulty([r.task_x, r.task_y, r.task_z.unwrap_or(0.0)]);
         let (lo, hi) = range(records.iter().map(|r| r.post))?;
         let y_max = records.iter().map(y_of).fold(0.0, f64::max);
         let last = records.iter().map(|r| r.epoch).max().unwrap_or(0) + 1;

@@ -4,8 +4,11 @@
 //! the verdict on the paper's claim.
 
 use crate::algorithm::env::EnvKind;
+use crate::algorithm::env::navigation_3d_box;
 use crate::error::{Result, invalid};
-use crate::experiment::metrics::{SeedBand, average_over_seeds, mean_score_over, navigation_summary, velocity_metrics};
+use crate::experiment::metrics::{
+    SeedBand, average_over_seeds, mean_score_over, navigation_3d_summary, navigation_summary, velocity_metrics,
+};
 use crate::experiment::plots::seeds;
 use crate::experiment::stats::{Direction, MIN_INTERVAL_SEEDS, Paired, Verdict, paired};
 use crate::train::config::RunConfig;
@@ -77,6 +80,8 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Clai
             };
             vec![("mean_post", reference)]
         }
+        // Beyond the paper: no claim, the statistics only.
+        EnvKind::Navigation3d => vec![("mean_post", None)],
         EnvKind::AntVel => vec![
             ("highest_score", r(87.41, 71.71)),
             ("v_at_highest", r(0.65, 0.90)),
@@ -113,6 +118,7 @@ fn metric_names(env: EnvKind, half_width: f64) -> Vec<(&'static str, Option<Clai
 fn metrics(config: &RunConfig, records: &[EvalRecord]) -> Vec<f64> {
     match config.env {
         EnvKind::Navigation => vec![navigation_summary(records, config.half_width).mean_post],
+        EnvKind::Navigation3d => vec![navigation_3d_summary(config.half_width, records).mean_post],
         _ => {
             let curve: Vec<(f64, f64)> = records.iter().map(|r| (r.task_x, r.post)).collect();
             let m = velocity_metrics(&curve);
@@ -265,6 +271,7 @@ pub fn compare(mut baseline: Runs, mut candidate: Runs) -> Result<Report> {
         EnvKind::AntVel => "Table 1",
         EnvKind::HalfcheetahVel => "Table 2",
         EnvKind::Navigation => "Table 3",
+        EnvKind::Navigation3d => "no table: 3D navigation is beyond the paper",
     };
     let rows = metric_names(first.env, first.half_width)
         .into_iter()
@@ -304,6 +311,10 @@ impl Report {
     pub fn markdown(&self) -> String {
         let box_name = match self.env {
             EnvKind::Navigation => format!("[-{0}, {0}]²", self.half_width),
+            EnvKind::Navigation3d => {
+                let b = navigation_3d_box(self.half_width, 0.1);
+                format!("[{}, {}] × [{}, {}] × [{}, {}]", b.low[0], b.high[0], b.low[1], b.high[1], b.low[2], b.high[2])
+            }
             _ => format!("v ∈ [0, {}]", self.half_width),
         };
         let (b, c) = (&self.baseline_label, &self.candidate_label);
@@ -384,7 +395,7 @@ mod tests {
             .map(|&seed| {
                 let config = RunConfig { strategy, seed, ..RunConfig::for_env(EnvKind::Navigation) };
                 // Two test goals scoring (−10 − seed + offset, −20 − seed + offset): mean −15 − seed + offset.
-                let r = |x: f64, post: f64| EvalRecord { task_x: x, task_y: 0.0, pre: 0.0, post };
+                let r = |x: f64, post: f64| EvalRecord { task_x: x, task_y: 0.0, task_z: None, pre: 0.0, post };
                 (config, vec![r(0.0, -10.0 - seed as f64 + offset), r(1.0, -20.0 - seed as f64 + offset)])
             })
             .collect()
@@ -412,7 +423,7 @@ mod tests {
                 let config = RunConfig { strategy, seed: seed as u64, ..RunConfig::for_env(EnvKind::HalfcheetahVel) };
                 let records = (0..=10)
                     .map(|i| 0.5 * f64::from(i))
-                    .map(|v| EvalRecord { task_x: v, task_y: 0.0, pre: 0.0, post: level + if v < HIGH_V { 20.0 } else { h } })
+                    .map(|v| EvalRecord { task_x: v, task_y: 0.0, task_z: None, pre: 0.0, post: level + if v < HIGH_V { 20.0 } else { h } })
                     .collect();
                 (config, records)
             })

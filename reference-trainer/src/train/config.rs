@@ -3,7 +3,7 @@
 use crate::algorithm::env::EnvKind;
 use crate::algorithm::maml::Hyper;
 use crate::error::{Error, Result, engine, invalid};
-use rmrl_gts_core::{Config, Interpolation, Strategy, WeightMode};
+use rmrl_gts_core::{Config, Interpolation, SpaceKind, Strategy, WeightMode};
 use serde::{Deserialize, Serialize};
 
 /// The name the paper's figures give a strategy.
@@ -107,6 +107,7 @@ impl RunConfig {
     pub fn for_env(env: EnvKind) -> Self {
         match env {
             EnvKind::Navigation => RunConfig::default(),
+            EnvKind::Navigation3d => RunConfig { env, ..RunConfig::default() },
             _ => RunConfig { env, tasks: 40, half_width: 3.0, ..RunConfig::default() },
         }
     }
@@ -151,9 +152,10 @@ impl RunConfig {
         self.hyper.validate()
     }
 
-    /// The curriculum engine's configuration for this run.
+    /// The curriculum engine's configuration for this run (a box's every axis
+    /// takes `bin_width`).
     pub fn engine_config(&self) -> Config {
-        Config {
+        let mut config = Config {
             strategy: self.strategy,
             weight_mode: self.weight_mode,
             interpolation: self.interpolation,
@@ -164,7 +166,13 @@ impl RunConfig {
             n_interval: self.n_interval,
             seed: self.seed,
             ..self.env.engine_config(self.half_width)
+        };
+        if config.kind == SpaceKind::Box {
+            let dim = config.boxed.dim as usize;
+            config.boxed.bin_width[..dim].fill(self.bin_width);
+            config.bin_width = 0.0;
         }
+        config
     }
 }
 

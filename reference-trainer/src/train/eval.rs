@@ -17,6 +17,9 @@ use serde::{Deserialize, Serialize};
 pub struct EvalRecord {
     pub task_x: f64,
     pub task_y: f64,
+    /// A 3D task's third coordinate; no column for 1D and 2D tasks.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_z: Option<f64>,
     /// Mean return before adaptation.
     pub pre: f64,
     /// Mean return after one adaptation step.
@@ -40,7 +43,8 @@ pub fn evaluate(config: &RunConfig, theta: &[Real], tasks: &[Point], episodes: u
             }
             let adapted = inner.adapted;
             let post = sample(kind, &policy, &adapted, task, episodes, horizon, &mut stream(seed, u64::MAX, i as u64, Phase::EvalPost));
-            EvalRecord { task_x: task[0], task_y: task[1], pre: pre_score, post: post.mean_return() }
+            let task_z = (kind.task_dim() == 3).then_some(task[2]);
+            EvalRecord { task_x: task[0], task_y: task[1], task_z, pre: pre_score, post: post.mean_return() }
         })
         .collect();
     Ok(records)

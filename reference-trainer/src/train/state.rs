@@ -10,7 +10,7 @@ use crate::numerics::linalg::Real;
 use crate::numerics::seeds::{Phase, stream};
 use crate::train::config::RunConfig;
 use rayon::prelude::*;
-use rmrl_gts_core::{Engine, Point, SNAPSHOT_VERSION};
+use rmrl_gts_core::{Engine, OLDEST_SNAPSHOT_VERSION, Point, SNAPSHOT_VERSION};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -154,7 +154,7 @@ impl State {
             rmrl_gts_core::Error::SnapshotVersion => {
                 let found = bytes.get(8..12).map_or(0, |v| u32::from_le_bytes([v[0], v[1], v[2], v[3]]));
                 run_state!(
-                    "checkpoint engine: snapshot format version {found}, this build reads version {SNAPSHOT_VERSION} \
+                    "checkpoint engine: snapshot format version {found}, this build reads versions {OLDEST_SNAPSHOT_VERSION} to {SNAPSHOT_VERSION} \
                      (the engine's draws changed): the run cannot be resumed, train it afresh"
                 )
             }
@@ -212,8 +212,14 @@ fn task_step(
     let valid =
         sample(kind, policy, &inner.adapted, task, episodes, horizon, &mut stream(config.seed, epoch.into(), index as u64, Phase::Valid));
     sampling += clock.elapsed();
-    let record =
-        TaskRecord { epoch, task_x: task[0], task_y: task[1], task_z: None, pre: inner.train.mean_return(), post: valid.mean_return() };
+    let record = TaskRecord {
+        epoch,
+        task_x: task[0],
+        task_y: task[1],
+        task_z: (kind.task_dim() == 3).then_some(task[2]),
+        pre: inner.train.mean_return(),
+        post: valid.mean_return(),
+    };
     let times = TaskTimes { sampling, physics: inner.train.env_time + valid.env_time, inner: inner_time };
     let step = TaskStep::new(policy, inner, valid, h);
     for (fitted, episodes) in [(step.inner.baseline_fitted, "train"), (step.valid_baseline_fitted, "valid")] {

@@ -5,6 +5,7 @@
 use super::plan::{Figure, Plan, PlannedRun};
 use super::table::Evaluated;
 use super::{Progress, progress};
+use crate::algorithm::env::EnvKind;
 use crate::error::invalid;
 use crate::experiment::curriculum::unsampled_p_zero;
 use crate::experiment::io::{Result, io, read_csv, write_atomic};
@@ -113,8 +114,11 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
             }
             // The figure's own arms give its training box, not the campaign's first run.
             let Some(config) = first else { return Ok(lines) };
-            let x_desc =
-                if config.env == crate::algorithm::env::EnvKind::Navigation { "goal difficulty max(|x|, |y|)" } else { "target velocity" };
+            let x_desc = match config.env {
+                EnvKind::Navigation => "goal difficulty max(|x|, |y|)",
+                EnvKind::Navigation3d => crate::experiment::evaluation::GOAL_3D,
+                EnvKind::HalfcheetahVel | EnvKind::AntVel => "target velocity",
+            };
             let (title, line) = titled(title, &partial_note(plan, arms, names)?);
             plots::score_curves(&series, x_desc, (0.0, config.half_width), &title, &dir.join(name))?;
             lines.push(format!("{line}: ![{name}](figures/{name}.png)"));

@@ -42,7 +42,7 @@ impl Evaluated {
 
     pub(crate) fn curve(&self) -> Result<Vec<CurvePoint>> {
         let space = Space::of(&self.configs[0].engine_config()).map_err(engine("engine config"))?;
-        difficulty_curve(&self.evals, |r| space.difficulty([r.task_x, r.task_y, 0.0]))
+        difficulty_curve(&self.evals, |r| space.difficulty([r.task_x, r.task_y, r.task_z.unwrap_or(0.0)]))
     }
 }
 
@@ -146,6 +146,7 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
     table += "\n## Figures\n\n";
     for (a, arm) in arms.iter().enumerate() {
         if !arm.configs.is_empty() {
+            // A heat map of the 2D test grid; score curves otherwise (3D goals, velocities).
             let stem = if first.env == crate::algorithm::env::EnvKind::Navigation { "heatmap" } else { "scores" };
             writeln!(table, "- {}: ![{}](arms/{}/{stem}.png)", plan.label(a), plan.label(a), plan.arms[a].name)?;
         }
