@@ -435,3 +435,82 @@ fn a_full_3d_life_stays_in_its_regions_and_restores_at_every_epoch() {
     }
     assert_eq!(expanded, 4);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::{ProptestConfig, any, prop, prop_assert, prop_assert_eq, proptest};
+    use proptest::strategy::Strategy as _;
+
+    /// A random valid box: 1 to 3 axes, each [lo, lo + span] with the easy point
+    /// anywhere in it, a scale in [0.2, 5] and 2 to 12 bins.
+    fn any_box() -> impl proptest::strategy::Strategy<Value = BoxSpace> {
+        (1u32..=3, prop::array::uniform3((-5.0f64..5.0, 0.1f64..4.0, 0.0f64..=1.0, 0.2f64..5.0, 2u32..=12))).prop_map(|(dim, axes)| {
+            let mut b = BoxSpace { dim, ..BoxSpace::UNUSED };
+            for (i, &(lo, span, at, scale, bins)) in axes.iter().enumerate().take(dim as usize) {
+                (b.low[i], b.high[i], b.easy[i], b.scale[i]) = (lo, lo + span, lo + at * span, scale);
+                b.bin_width[i] = span / f64::from(bins);
+            }
+            b
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+        #[test]
+        fn any_box_draws_inside_its_box_and_regions_and_restores_bit_for_bit(
+            b in any_box(), strategy in 0i32..4, fill in 0i32..3, seed in any::<u64>(), n in 1u32..40,
+        ) {
+            let config = Config {
+                strategy: Strategy::from_code(strategy).unwrap(),
+                interpolation: Interpolation::from_code(fill).unwrap(),
+                weight_mode: WeightMode::WeightedMean,
+                tasks_per_epoch: n,
+                n_epoch: 16,
+                n_interval: 3,
+                seed,
+                ..Config::box_space(b)
+            };
+            let mut e = Engine::new(config).unwrap();
+            let (lo, hi) = e.space().difficulty_range();
+            let mut sampled = std::collections::BTreeSet::new();
+            for epoch in 0..16 {
+                let bytes = snapshot(&e);
+                prop_assert_eq!(&Engine::restore(&bytes).unwrap(), &e);
+                let tasks = e.next_tasks(epoch).unwrap().to_vec();
+                for &t in &tasks {
+                    prop_assert!(e.space().contains(t), "{:?} outside {:?}", t, b);
+                    prop_assert!(t[e.space().dim()..].iter().all(|&x| x == 0.0));
+                    let d = e.space().difficulty(t);
+                    prop_assert!(lo <= d && d <= hi * (1.0 + 1e-12));
+                    // Drawn from T_easy or T_middle, never from T_difficult, up to the rounding
+                    // of |x − c| / s at a region's bound (SPEC §9).
+                    if epoch > 0 && config.strategy.restricts_regions() {
+                        let r = e.regions().unwrap();
+                        let outside = !(d < r.m1 * (1.0 + 1e-12) || d < r.m2 * (1.0 + 1e-12) || r.m2 >= hi);
+                        prop_assert!(!outside, "d {} with m1 {} m2 {}", d, r.m1, r.m2);
+                    }
+                }
+                // A refused record changes nothing.
+                let before = snapshot(&e);
+                let mut bad = tasks.clone();
+                bad[0][0] = b.high[0] + 1.0;
+                prop_assert_eq!(e.record(epoch, &bad, &vec![0.0; bad.len()]), Err(Error::TaskOutsideBox));
+                prop_assert_eq!(snapshot(&e), before);
+                let scores: Vec<f64> = tasks.iter().map(|&t| score(&e, t)).collect();
+                e.record(epoch, &tasks, &scores).unwrap();
+                let mut p = vec![0.0; e.space().bin_count()];
+                e.probabilities(None, &mut p).unwrap();
+                prop_assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+                sampled.extend(tasks.iter().map(|&t| e.space().bin_of(t)));
+                if config.interpolation != Interpolation::NaturalSpline {
+                    // pchip and linear, pass after pass, fill only between values already
+                    // there: every f within the range of the sampled bins' f.
+                    let f = e.f();
+                    let (min, max) = sampled.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), &k| (a.min(f[k]), z.max(f[k])));
+                    prop_assert!(f.iter().all(|&v| min <= v && v <= max), "{:?} fill left [{}, {}]", config.interpolation, min, max);
+                }
+            }
+        }
+    }
+}
