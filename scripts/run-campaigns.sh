@@ -16,11 +16,15 @@ cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
 bin=$(mktemp -d)/rmrl-gts
 cp target/release/rmrl-gts "$bin"
 campaign() { nice -n 19 "$bin" campaign "configs/paper/$1.toml" --out "results/campaigns/$1" "${@:2}"; }
+beyond() { nice -n 19 "$bin" campaign "configs/beyond/$1.toml" --out "results/campaigns/$1" "${@:2}"; }
 # Done: navigation (runs 1, 2, 5), HalfCheetah-Vel and Ant-Vel at N_epoch 200 (runs 3, 4).
 campaign navigation-strategies-L1
 campaign navigation-boxes
 campaign halfcheetah-vel --last-stage 1
 campaign ant-vel --last-stage 0
+# Beyond the paper (issue 31, SPEC §9), short: the interpolation ablation and 3D navigation.
+beyond navigation-interpolation-L1
+beyond navigation-3d
 # Open (issue 32), in its order:
 campaign ant-vel --stage 1          # 1.1: Approaches I and II at N_epoch 200 (Fig. 6 on Ant), about 9 h
 campaign halfcheetah-vel --stage 3  # 1.2: MAML and RMRL-GTS at N_epoch 1000 (Table 2), about 12 h

@@ -55,7 +55,13 @@ fn every_reported_campaign_is_what_its_runs_give() {
         }
         let copy = scratch(&name);
         copy_tree(&dir, &copy);
-        let plan = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/paper").join(format!("{name}.toml"));
+        // The paper's plans, and those beyond it (configs/beyond: issue 31's).
+        let configs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
+        let plan = ["paper", "beyond"]
+            .iter()
+            .map(|kind| configs.join(kind).join(format!("{name}.toml")))
+            .find(|p| p.exists())
+            .unwrap_or_else(|| panic!("{name}: no plan in configs/paper or configs/beyond"));
         let output = Command::new(BIN).arg("campaign").arg(&plan).arg("--out").arg(&copy).arg("--report-only").output().unwrap();
         assert!(output.status.success(), "{name}: {}", String::from_utf8_lossy(&output.stderr));
         assert_same(&report_texts(&dir), &report_texts(&copy), &name);
