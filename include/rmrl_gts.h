@@ -221,8 +221,8 @@ typedef struct RmrlGtsConfig {
 } RmrlGtsConfig;
 
 // A box task space of `dim` axes and the whole configuration around it
-// (SPEC §9): per axis i the interval [low[i], high[i]] in bins bin_width[i]
-// wide, the easy point's coordinate easy[i] and the scale scale[i] > 0;
+// (SPEC §9): per axis i the interval `[low[i], high[i]]` in bins `bin_width[i]`
+// wide, the easy point's coordinate `easy[i]` and the scale `scale[i]` > 0;
 // difficulty max_i |x_i − easy_i| / scale_i. Fields of the axes from `dim`
 // on must be 0. A box that is one of the paper's spaces builds that space's
 // engine, bit for bit. Made by `rmrl_gts_box_config_default`; an addition to
