@@ -17,6 +17,19 @@ use crate::train::state::{EpochRecord, TaskRecord};
 use std::fs;
 use std::path::Path;
 
+/// Per epoch of the seeds' curves (as long as the shortest): (epoch, seed mean,
+/// seed minimum, seed maximum), the band of the training and overshoot figures.
+fn seed_band(per_seed: &[Vec<f64>]) -> Vec<(f64, f64, f64, f64)> {
+    let n = per_seed.iter().map(Vec::len).min().unwrap_or(0);
+    (0..n)
+        .map(|e| {
+            let at: Vec<f64> = per_seed.iter().map(|s| s[e]).collect();
+            let mean = at.iter().sum::<f64>() / at.len() as f64;
+            (e as f64, mean, at.iter().copied().fold(f64::INFINITY, f64::min), at.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        })
+        .collect()
+}
+
 /// Where a figure's arms are not all evaluated with every seed of the plan: the
 /// words that say so, e.g. "partial: MAML, N_epoch 600: 1 of 5 seeds; Approach I: not run yet".
 fn partial_note(plan: &Plan, arms: &[Evaluated], names: &[String]) -> Result<Option<String>> {
@@ -173,20 +186,7 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
                 for d in &arms[a].dirs {
                     per_seed.push(read_csv::<EpochRecord>(&RunFiles::new(d).epochs)?.iter().map(|e| e.mean_post).collect::<Vec<f64>>());
                 }
-                let n = per_seed.iter().map(Vec::len).min().unwrap_or(0);
-                let band: Vec<(f64, f64, f64, f64)> = (0..n)
-                    .map(|e| {
-                        let at: Vec<f64> = per_seed.iter().map(|s| s[e]).collect();
-                        let mean = at.iter().sum::<f64>() / at.len() as f64;
-                        (
-                            e as f64,
-                            mean,
-                            at.iter().copied().fold(f64::INFINITY, f64::min),
-                            at.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                        )
-                    })
-                    .collect();
-                series.push((format!("{} ({})", plan.label(a), plots::seeds(per_seed.len())), band));
+                series.push((format!("{} ({})", plan.label(a), plots::seeds(per_seed.len())), seed_band(&per_seed)));
                 notes.extend(training_note(&plan.label(a), &per_seed));
             }
             if series.is_empty() {
@@ -210,17 +210,17 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
                     let flags = unsampled_p_zero(&run.config, &records)?;
                     let hits = flags.iter().filter(|&&f| f).count();
                     table.push_str(&format!("{arm},{},{},{hits}\n", run.config.seed, flags.len()));
-                    per_seed.push((run.config.seed, flags));
+                    per_seed.push((run.config.seed, flags, hits));
                 }
                 if per_seed.is_empty() {
                     continue;
                 }
-                let n = per_seed.iter().map(|(_, f)| f.len()).min().unwrap_or(0);
+                // Per seed, the running count of such epochs.
                 let running: Vec<Vec<f64>> = per_seed
                     .iter()
-                    .map(|(_, flags)| {
+                    .map(|(_, flags, _)| {
                         let mut count = 0.0;
-                        flags[..n]
+                        flags
                             .iter()
                             .map(|&hit| {
                                 count += f64::from(u8::from(hit));
@@ -229,28 +229,15 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
                             .collect()
                     })
                     .collect();
-                let band = (0..n)
-                    .map(|e| {
-                        let at: Vec<f64> = running.iter().map(|s| s[e]).collect();
-                        let mean = at.iter().sum::<f64>() / at.len() as f64;
-                        (
-                            e as f64,
-                            mean,
-                            at.iter().copied().fold(f64::INFINITY, f64::min),
-                            at.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                        )
-                    })
-                    .collect();
-                let counts: Vec<String> =
-                    per_seed.iter().map(|(seed, f)| format!("seed {seed}: {}", f.iter().filter(|&&x| x).count())).collect();
-                let total: usize = per_seed.iter().map(|(_, f)| f.iter().filter(|&&x| x).count()).sum();
-                let epochs: usize = per_seed.iter().map(|(_, f)| f.len()).sum();
+                let counts: Vec<String> = per_seed.iter().map(|(seed, _, hits)| format!("seed {seed}: {hits}")).collect();
+                let total: usize = per_seed.iter().map(|(_, _, hits)| hits).sum();
+                let epochs: usize = per_seed.iter().map(|(_, f, _)| f.len()).sum();
                 notes.push(format!(
                     "{}: p = 0 fell only on bins no task had been drawn in, a maximum the fill made up, after {total} of {epochs} epochs ({}).",
                     plan.label(a),
                     counts.join(", ")
                 ));
-                series.push((format!("{} ({})", plan.label(a), plots::seeds(per_seed.len())), band));
+                series.push((format!("{} ({})", plan.label(a), plots::seeds(per_seed.len())), seed_band(&running)));
             }
             if series.is_empty() {
                 return Ok(lines);
