@@ -26,7 +26,7 @@ pub fn navigation_summary(records: &[EvalRecord], half_width: f64) -> Navigation
 /// 3D navigation's means, "in the box" being its goal box
 /// ([`navigation_3d_box`]), ends included.
 pub fn navigation_3d_summary(half_width: f64, records: &[EvalRecord]) -> NavigationSummary {
-    let b = navigation_3d_box(half_width, 0.1);
+    let b = navigation_3d_box(half_width);
     navigation_summary_in(records, |r| {
         let t = [r.task_x, r.task_y, r.task_z.unwrap_or(0.0)];
         (0..3).all(|i| b.low[i] - 1e-9 <= t[i] && t[i] <= b.high[i] + 1e-9)

@@ -312,7 +312,7 @@ impl Report {
         let box_name = match self.env {
             EnvKind::Navigation => format!("[-{0}, {0}]²", self.half_width),
             EnvKind::Navigation3d => {
-                let b = navigation_3d_box(self.half_width, 0.1);
+                let b = navigation_3d_box(self.half_width);
                 format!("[{}, {}] × [{}, {}] × [{}, {}]", b.low[0], b.high[0], b.low[1], b.high[1], b.low[2], b.high[2])
             }
             _ => format!("v ∈ [0, {}]", self.half_width),
@@ -337,13 +337,23 @@ impl Report {
              95% percentile bootstrap of their mean, drawn from {MIN_INTERVAL_SEEDS} seeds on (below, it is only their\n\
              range, and nothing is settled); the verdict is SPEC §8's. Beside it, p is the exact\n\
              one-sided sign-flip test's in the paper's direction: the share of the 2ⁿ sign choices for the\n\
-             n differences whose sum goes at least as far that way (never below 1/2ⁿ: 1/32 for five seeds).\n\n\
-             | metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | sign-flip p | verdict |\n\
-             |---|---|---|---|---|---|---|---|---|---|\n",
+             n differences whose sum goes at least as far that way (never below 1/2ⁿ: 1/32 for five seeds).\n\n",
             self.env.label(),
             self.epochs,
             self.seeds
         );
+        // Where the paper says nothing on the pair, its columns would be empty (and, for two
+        // arms of one strategy, both headed by that strategy's name): leave them out.
+        let claims = !sources.is_empty();
+        out += &if claims {
+            format!(
+                "| metric | paper {pb} | paper {pc} | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | sign-flip p | verdict |\n|---|---|---|---|---|---|---|---|---|---|\n"
+            )
+        } else {
+            format!(
+                "| metric | ours {b} | ours {c} | per-seed differences | seeds agreeing | 95% interval | sign-flip p | verdict |\n|---|---|---|---|---|---|---|---|\n"
+            )
+        };
         for row in &self.rows {
             let paper = |f: fn(&Reference) -> f64| row.paper.map_or("—".into(), |p| format!("{:.2}", f(&p)));
             // A claim without numbers says its direction in the candidate's column.
@@ -362,11 +372,10 @@ impl Report {
                 Some(v) => (format!("{} of {n}", row.stats.agreeing_seeds), sign_flip_text(row.stats.sign_flip_p, n), v.label()),
                 None => ("—".into(), "—".into(), "no claim"),
             };
+            let paper_columns = if claims { format!(" {} | {} |", paper(|p| p.maml), paper_candidate) } else { String::new() };
             out += &format!(
-                "| {} | {} | {} | {:.2} | {:.2} | {} | {agreeing} | {interval} | {p} | {verdict} |\n",
+                "| {} |{paper_columns} {:.2} | {:.2} | {} | {agreeing} | {interval} | {p} | {verdict} |\n",
                 row.metric,
-                paper(|p| p.maml),
-                paper_candidate,
                 row.baseline,
                 row.candidate,
                 differences.join(" ")
@@ -455,7 +464,12 @@ mod tests {
         let report =
             compare(velocity_runs(Strategy::Approach2, &[0.0; 2], 0.0), velocity_runs(Strategy::Approach1, &[1.0; 2], 0.0)).unwrap();
         assert!(report.rows.iter().all(|r| r.verdict().is_none()));
-        assert!(report.markdown().contains("The paper makes no claim on this pair."));
+        let markdown = report.markdown();
+        assert!(markdown.contains("The paper makes no claim on this pair."));
+        // No paper columns where the paper has nothing to put in them.
+        assert!(!markdown.contains("| paper "), "{markdown}");
+        assert!(markdown.contains("| metric | ours Approach II | ours Approach I | per-seed differences |"), "{markdown}");
+        assert!(markdown.contains("| mean_1.5_5 | 0.00 | 1.00 | +1.00 +1.00 | — |"), "{markdown}");
     }
 
     #[test]

@@ -122,7 +122,7 @@ impl EnvKind {
     pub fn engine_config(self, half_width: f64) -> Config {
         match self {
             EnvKind::Navigation => Config::paper_navigation(half_width),
-            EnvKind::Navigation3d => Config { tasks_per_epoch: 20, ..Config::box_space(navigation_3d_box(half_width, 0.1)) },
+            EnvKind::Navigation3d => Config { tasks_per_epoch: 20, ..Config::box_space(navigation_3d_box(half_width)) },
             _ => Config { tau_max: half_width, ..Config::paper_velocity() },
         }
     }
@@ -136,7 +136,7 @@ impl EnvKind {
             }
             EnvKind::Navigation3d => {
                 // The training box grown by L on every side, on a 0.25 grid: 9 × 9 × 7 goals at L = 0.5.
-                let b = navigation_3d_box(half_width, 0.1);
+                let b = navigation_3d_box(half_width);
                 let axis = |i: usize| -> Vec<f64> {
                     let (lo, hi) = (b.low[i] - half_width, b.high[i] + half_width);
                     let n = ((hi - lo) / 0.25).round() as usize;
@@ -156,12 +156,22 @@ impl EnvKind {
     }
 }
 
+/// The bin width of 3D navigation's goal box on every axis, as 2D navigation's (SPEC §7).
+pub const NAVIGATION_3D_BIN_WIDTH: f64 = 0.1;
+
 /// 3D navigation's goal box for `half_width` L: [−L/2, 3L/2] × [−L, L] × [0, L],
-/// bins `bin_width` wide, the easy point the start (the origin), scale 1: not
-/// centred on the start along x and z, so difficulty grows unevenly across it.
-pub fn navigation_3d_box(half_width: f64, bin_width: f64) -> BoxSpace {
+/// bins [`NAVIGATION_3D_BIN_WIDTH`] wide, the easy point the start (the origin), scale 1:
+/// not centred on the start along x and z, so difficulty grows unevenly across it.
+pub fn navigation_3d_box(half_width: f64) -> BoxSpace {
     let l = half_width;
-    BoxSpace { dim: 3, low: [-0.5 * l, -l, 0.0], high: [1.5 * l, l, l], easy: [0.0; 3], scale: [1.0; 3], bin_width: [bin_width; 3] }
+    BoxSpace {
+        dim: 3,
+        low: [-0.5 * l, -l, 0.0],
+        high: [1.5 * l, l, l],
+        easy: [0.0; 3],
+        scale: [1.0; 3],
+        bin_width: [NAVIGATION_3D_BIN_WIDTH; 3],
+    }
 }
 
 #[cfg(test)]
