@@ -317,10 +317,24 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
 
-/// The colour of the `i`-th of several series.
+/// Okabe and Ito's colour-blind-safe palette without its yellow, too pale on white:
+/// vermillion, bluish green, reddish purple, blue, orange, sky blue, black.
+const SERIES: [RGBColor; 7] = [
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+];
+
+/// The colour of the `i`-th of several series: [`SERIES`], then plotters' palette.
 fn series_color(i: usize) -> RGBColor {
-    let (r, g, b) = Palette99::pick(i).rgb();
-    RGBColor(r, g, b)
+    SERIES.get(i).copied().unwrap_or_else(|| {
+        let (r, g, b) = Palette99::pick(i).rgb();
+        RGBColor(r, g, b)
+    })
 }
 
 /// Several arms' seed-mean post-adaptation score against task difficulty, each
