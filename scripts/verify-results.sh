@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Re-trains the first EPOCHS epochs (default 1) of every committed run under
-# results/ with `rmrl-gts verify` and writes the verdicts to results/verify.md:
-# which runs this machine replays bit for bit, and where the others first differ.
+# results/ with `rmrl-gts verify` and writes the verdicts to
+# results/verify-PATH.md, PATH the numerics path that ran (avx512, avx2,
+# baseline): which runs this machine replays bit for bit, and where the others
+# first differ. One file per path, so a replay on one CPU keeps the other's.
 #   bash scripts/verify-results.sh [EPOCHS]
 # Needs the MuJoCo build for the velocity runs (scripts/setup-mujoco.sh).
 set -euo pipefail
@@ -12,11 +14,15 @@ cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
 # A copy, so that a rebuild of target/ meanwhile does not swap the binary under the loop.
 bin=$(mktemp -d)/rmrl-gts
 cp target/release/rmrl-gts "$bin"
-out=results/verify.md
 tmp=$(mktemp)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
-if grep -qw avx512f /proc/cpuinfo; then cpu="$cpu, with AVX-512"; elif grep -qw avx2 /proc/cpuinfo; then cpu="$cpu, AVX2 without AVX-512"; fi
-path=${RMRL_GTS_SIMD:-the widest the CPU has}
+if grep -qw avx512f /proc/cpuinfo; then cpu="$cpu, with AVX-512"; widest=avx512
+elif grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo; then cpu="$cpu, AVX2 without AVX-512"; widest=avx2
+else widest=baseline; fi
+name=${RMRL_GTS_SIMD:-$widest}
+path=${RMRL_GTS_SIMD:+$RMRL_GTS_SIMD, forced}
+path=${path:-$widest, the widest the CPU has}
+out=results/verify-$name.md
 identical=0; differ=0
 {
   echo "# Replays of the committed runs"
