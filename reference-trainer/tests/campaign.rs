@@ -260,3 +260,39 @@ fn arms_of_several_n_epoch_give_the_scores_against_n_epoch_figure() {
     assert!(String::from_utf8(output.stderr).unwrap().contains("figure fig9: no test task has difficulty 0.3"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_report_keeps_nothing_drawn_from_runs_that_were_removed() {
+    let dir = scratch("removed");
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let out = dir.join("out");
+    assert!(campaign(&plan, &out, &[]).output().unwrap().status.success());
+    let arm = out.join("arms/rmrl_gts");
+    let pair = out.join("compare/rmrl_gts-vs-uniform");
+    let samples = |arm: &str| out.join(format!("figures/samples_v1.5-{arm}.png"));
+    for drawn in [&arm.join("heatmap.png"), &pair.join("paired.md"), &samples("rmrl_gts"), &samples("uniform")] {
+        assert!(drawn.exists(), "{} missing after the whole campaign", drawn.display());
+    }
+
+    // The RMRL-GTS runs removed (as a run of an older contract is, to be trained anew):
+    // the report drops that arm's folder, the pair and its panel of the samples figure.
+    std::fs::remove_dir_all(out.join("runs/rmrl_gts")).unwrap();
+    let output = campaign(&plan, &out, &["--report-only"]).output().unwrap();
+    assert!(output.status.success());
+    let table = std::fs::read_to_string(out.join("table.md")).unwrap();
+    assert!(table.contains("2 of 4 runs evaluated") && table.contains("No seed is evaluated in both arms yet."), "{table}");
+    assert!(!arm.exists() && !pair.exists() && !samples("rmrl_gts").exists());
+    assert!(!out.join("figures/samples_v1.5-rmrl_gts.svg").exists());
+    assert!(samples("uniform").exists() && out.join("figures/overlay_L0.5.png").exists() && out.join("arms/uniform/heatmap.png").exists());
+
+    // No run left: no figure left either, and table.md says so.
+    std::fs::remove_dir_all(out.join("runs/uniform")).unwrap();
+    assert!(campaign(&plan, &out, &["--report-only"]).output().unwrap().status.success());
+    let table = std::fs::read_to_string(out.join("table.md")).unwrap();
+    assert!(table.contains("No run is evaluated yet."), "{table}");
+    for gone in ["arms/uniform", "figures/overlay_L0.5.png", "figures/overlay_L0.5.svg", "figures/samples_v1.5-uniform.png"] {
+        assert!(!out.join(gone).exists(), "{gone} outlived its runs");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

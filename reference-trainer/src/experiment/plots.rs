@@ -171,6 +171,9 @@ struct LineChart<'a> {
     /// A dot at every point, and room around the x range: for lines of a few
     /// points (Fig. 9's N_epoch), of which one alone would not show.
     markers: bool,
+    /// An x range the axis covers even where no point is yet (Fig. 9's planned
+    /// N_epoch, while a campaign is partial).
+    x_span: Option<(f64, f64)>,
 }
 
 const GREY: RGBColor = RGBColor(120, 120, 120);
@@ -183,7 +186,7 @@ where
     area.fill(&WHITE).map_err(err)?;
     let band = c.bands.iter().flat_map(|b| b.points.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]));
     let points = || c.lines.iter().flat_map(|l| l.points.iter().copied()).chain(band.clone());
-    let (x_lo, x_hi) = range(points().map(|(x, _)| x))?;
+    let (x_lo, x_hi) = range(points().map(|(x, _)| x).chain(c.x_span.into_iter().flat_map(|(a, b)| [a, b])))?;
     let x_pad = if c.markers { 0.08 * (x_hi - x_lo).max(x_hi.abs().max(1.0)) } else { 0.0 };
     let (x_lo, x_hi) = (x_lo - x_pad, x_hi + x_pad);
     let (lo, hi) = range(points().map(|(_, y)| y))?;
@@ -256,6 +259,7 @@ pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotR
         bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
         markers: false,
+        x_span: None,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -278,6 +282,7 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
         bands: Vec::new(),
         legend: SeriesLabelPosition::LowerRight,
         markers: false,
+        x_span: None,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -295,6 +300,7 @@ pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Pat
         bands: Vec::new(),
         legend: SeriesLabelPosition::UpperRight,
         markers: false,
+        x_span: None,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -313,6 +319,7 @@ pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> P
         bands: vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }],
         legend: SeriesLabelPosition::UpperRight,
         markers: false,
+        x_span: None,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -356,6 +363,7 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
         bands,
         legend: SeriesLabelPosition::UpperRight,
         markers: false,
+        x_span: None,
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
@@ -382,7 +390,7 @@ fn band_curves(series: &[TrainingCurve], y_desc: &str, legend: SeriesLabelPositi
         lines.push(Line::solid(label.clone(), color, points.iter().map(|p| (p.0, p.1)).collect()));
         bands.push(Band { color, points: points.iter().map(|p| (p.0, p.2, p.3)).collect() });
     }
-    let chart = LineChart { title, x_desc: "epoch", y_desc, lines, shade_x: None, bands, legend, markers: false };
+    let chart = LineChart { title, x_desc: "epoch", y_desc, lines, shade_x: None, bands, legend, markers: false, x_span: None };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }
 
@@ -410,8 +418,10 @@ fn seeds_at(s: &EpochSeries) -> String {
 
 /// Seed-mean scores at fixed tasks against N_epoch, one line per strategy and
 /// task (the paper's Fig. 9): a colour per task, solid for the first strategy
-/// and dashed for the others, so a task's strategies sit side by side.
-pub fn scores_against_epochs(series: &[EpochSeries], title: &str, stem: &Path) -> PlotResult {
+/// and dashed for the others, so a task's strategies sit side by side. The x
+/// axis spans `planned`, the N_epoch range of the plan's arms, also while some
+/// are not run yet.
+pub fn scores_against_epochs(series: &[EpochSeries], planned: (f64, f64), title: &str, stem: &Path) -> PlotResult {
     let (mut tasks, mut strategies): (Vec<f64>, Vec<&str>) = (Vec::new(), Vec::new());
     for s in series {
         if !tasks.contains(&s.task) {
@@ -439,6 +449,7 @@ pub fn scores_against_epochs(series: &[EpochSeries], title: &str, stem: &Path) -
         bands: Vec::new(),
         legend: SeriesLabelPosition::MiddleRight,
         markers: true,
+        x_span: Some(planned),
     };
     render!(stem, (900, 520), |a| draw_lines(a, &chart))
 }

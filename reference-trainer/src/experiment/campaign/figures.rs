@@ -8,7 +8,7 @@ use super::{Progress, progress};
 use crate::algorithm::env::EnvKind;
 use crate::error::invalid;
 use crate::experiment::curriculum::unsampled_p_zero;
-use crate::experiment::io::{Result, io, read_csv, write_atomic};
+use crate::experiment::io::{Result, io, read_csv, remove_stale, write_atomic};
 use crate::experiment::plots;
 use crate::experiment::run_dir::RunFiles;
 use crate::experiment::training::training_figures;
@@ -91,24 +91,45 @@ fn titled(title: &str, note: &Option<String>) -> (String, String) {
 /// Draws one of the plan's figures from the evaluated runs; returns its table.md lines.
 /// A figure draws only arms with evaluated runs, names the seeds behind each, and says
 /// in its title and its line which of its arms are missing or short of seeds.
+/// Removes a figure's PNG, SVG and CSV, if there.
+fn remove_figure(stem: &Path) -> Result<()> {
+    ["png", "svg", "csv"].iter().try_for_each(|ext| remove_stale(&plots::figure_file(stem, ext)))
+}
+
+/// Draws one of the plan's figures into `dir` from the evaluated runs;
+/// returns its lines for table.md. A figure (or, of the samples figure, an
+/// arm's panel) with no runs to draw is removed, so that no file in `dir`
+/// shows runs that are no longer in `runs/`.
 pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, dir: &Path) -> Result<Vec<String>> {
+    let lines = draw_figure(plan, arms, runs, figure, dir)?;
+    if lines.is_empty() && !matches!(figure, Figure::Samples { .. }) {
+        remove_figure(&dir.join(figure.name()))?;
+    }
+    Ok(lines)
+}
+
+fn draw_figure(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, dir: &Path) -> Result<Vec<String>> {
     let index = |name: &String| plan.arm_index(name);
     let mut lines = Vec::new();
     match figure {
         Figure::Samples { name, seed, arms: names } => {
             for arm in names {
                 let a = index(arm)?;
-                let Some(run) = runs.iter().find(|r| r.arm == a && r.config.seed == *seed) else { continue };
-                let files = RunFiles::new(&run.dir);
-                if !matches!(progress(run, plan)?, Progress::Trained | Progress::Evaluated) {
+                let stem = format!("{name}-{arm}");
+                let run = match runs.iter().find(|r| r.arm == a && r.config.seed == *seed) {
+                    Some(run) if matches!(progress(run, plan)?, Progress::Trained | Progress::Evaluated) => Some(run),
+                    _ => None,
+                };
+                let Some(run) = run else {
+                    remove_figure(&dir.join(&stem))?;
                     continue;
-                }
+                };
+                let files = RunFiles::new(&run.dir);
                 let source = &files.samples;
                 // Run folders are committed without their figures: draw them from the CSVs.
                 if ["png", "svg"].iter().any(|ext| !plots::figure_file(source, ext).exists()) {
                     training_figures(&files, &run.config)?;
                 }
-                let stem = format!("{name}-{arm}");
                 for ext in ["png", "svg"] {
                     let target = plots::figure_file(&dir.join(&stem), ext);
                     write_atomic(&target, &fs::read(plots::figure_file(source, ext)).map_err(io(source))?)?;
@@ -172,7 +193,10 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
                 (line.points, line.seeds) = order.iter().map(|&i| (line.points[i], line.seeds[i])).unzip();
             }
             let (title, line) = titled(title, &partial_note(plan, arms, names)?);
-            plots::scores_against_epochs(&series, &title, &dir.join(name))?;
+            // The axis spans every N_epoch the figure's arms plan, run or not.
+            let planned = runs.iter().filter(|r| names.contains(&plan.arms[r.arm].name)).map(|r| f64::from(r.config.epochs));
+            let planned = planned.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| (lo.min(e), hi.max(e)));
+            plots::scores_against_epochs(&series, planned, &title, &dir.join(name))?;
             lines.push(format!("{line}: ![{name}](figures/{name}.png)"));
         }
         Figure::Training { name, title, arms: names } => {

@@ -7,7 +7,7 @@ use super::plan::{Plan, PlannedRun};
 use super::{Progress, progress};
 use crate::error::engine;
 use crate::experiment::evaluation::aggregate_runs;
-use crate::experiment::io::{Result, io, read_csv, write_atomic, write_json};
+use crate::experiment::io::{Result, io, read_csv, remove_stale, write_atomic, write_json};
 use crate::experiment::metrics::{CurvePoint, difficulty_curve};
 use crate::experiment::report::{self, named_metrics};
 use crate::experiment::run_dir::RunFiles;
@@ -94,6 +94,8 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
     let mut header_done = false;
     for (a, arm) in arms.iter().enumerate() {
         if arm.configs.is_empty() {
+            // An arm whose runs were removed keeps no figures or averages of them.
+            remove_stale(&out.join("arms").join(&plan.arms[a].name))?;
             continue;
         }
         let label = plan.label(a);
@@ -123,7 +125,9 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
         let (b, k) = (plan.arm_index(&c.baseline)?, plan.arm_index(&c.candidate)?);
         let common: Vec<u64> = arms[b].seeds().into_iter().filter(|s| arms[k].seeds().contains(s)).collect();
         writeln!(table, "\n## {} against {}\n", plan.label(k), plan.label(b))?;
+        let dir = out.join("compare").join(format!("{}-vs-{}", c.candidate, c.baseline));
         if common.is_empty() {
+            remove_stale(&dir)?;
             table += "No seed is evaluated in both arms yet.\n";
             continue;
         }
@@ -134,7 +138,6 @@ pub(crate) fn report(plan: &Plan, runs: &[PlannedRun], out: &Path) -> Result<Str
         let mut paired = report::compare(side(&arms[b]), side(&arms[k]))?;
         paired.baseline_label = plan.label(b);
         paired.candidate_label = plan.label(k);
-        let dir = out.join("compare").join(format!("{}-vs-{}", c.candidate, c.baseline));
         fs::create_dir_all(&dir).map_err(io(&dir))?;
         write_json(&dir.join("paired.json"), &paired)?;
         let markdown = paired.markdown();
