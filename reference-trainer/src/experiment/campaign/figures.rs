@@ -112,10 +112,9 @@ fn draw_figure(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Fi
     let index = |name: &String| plan.arm_index(name);
     let mut lines = Vec::new();
     match figure {
-        Figure::Samples { name, seed, arms: names } => {
-            for arm in names {
+        Figure::Samples { seed, arms: names, .. } => {
+            for (arm, stem) in names.iter().zip(figure.stems()) {
                 let a = index(arm)?;
-                let stem = format!("{name}-{arm}");
                 let run = match runs.iter().find(|r| r.arm == a && r.config.seed == *seed) {
                     Some(run) if matches!(progress(run, plan)?, Progress::Trained | Progress::Evaluated) => Some(run),
                     _ => None,

@@ -87,6 +87,15 @@ impl Figure {
         }
     }
 
+    /// The stems of the files it writes in `figures/` (`STEM.png`, `.svg`, `.csv`):
+    /// its name, or for the samples figure one `NAME-ARM` per arm.
+    pub(crate) fn stems(&self) -> Vec<String> {
+        match self {
+            Figure::Samples { name, arms, .. } => arms.iter().map(|arm| format!("{name}-{arm}")).collect(),
+            _ => vec![self.name().to_owned()],
+        }
+    }
+
     pub(crate) fn arms(&self) -> &[String] {
         match self {
             Figure::Samples { arms, .. }
@@ -170,9 +179,18 @@ impl Plan {
                 return Err(invalid!("compare {} against {}: two arms of one N_epoch and training box", c.candidate, c.baseline));
             }
         }
+        let mut stems: Vec<String> = Vec::new();
         for (i, figure) in plan.figures.iter().enumerate() {
             if !folder_safe(figure.name()) || plan.figures[..i].iter().any(|f| f.name() == figure.name()) {
                 return Err(invalid!("figure name {:?}: distinct names of letters, digits, '_', '-' and '.'", figure.name()));
+            }
+            // Two figures writing one file would overwrite each other, and a
+            // report pruning one figure would delete the other's.
+            for stem in figure.stems() {
+                if stems.contains(&stem) {
+                    return Err(invalid!("figure {}: a second figure writes figures/{stem}.png; name them apart", figure.name()));
+                }
+                stems.push(stem);
             }
             if figure.arms().is_empty() {
                 return Err(invalid!("figure {}: name at least one arm", figure.name()));
@@ -286,6 +304,13 @@ arms = ["uniform"]
             (PLAN.replace("stage = 1", "stage = 1\ncolour = 2"), "colour"),
             (PLAN.replace("kind = \"samples\"", "kind = \"samples\"\nextra = 1"), "extra"),
             (PLAN.replace("weight_mode = \"weighted_mean\"", "env = \"ant-vel\""), "one benchmark"),
+            (format!("{PLAN}[[figure]]\nkind = \"training\"\nname = \"fig5\"\ntitle = \"t\"\narms = [\"uniform\"]\n"), "distinct names"),
+            // The samples figure writes fig5-uniform.png: no other figure may be named so.
+            (
+                format!("{PLAN}[[figure]]\nkind = \"training\"\nname = \"fig5-uniform\"\ntitle = \"t\"\narms = [\"uniform\"]\n"),
+                "second figure",
+            ),
+            (PLAN.replace("name = \"fig5\"", "name = \"fig/5\""), "letters"),
         ];
         for (text, reason) in cases {
             let e = Plan::parse(&text).unwrap_err();
