@@ -88,9 +88,6 @@ fn titled(title: &str, note: &Option<String>) -> (String, String) {
     }
 }
 
-/// Draws one of the plan's figures from the evaluated runs; returns its table.md lines.
-/// A figure draws only arms with evaluated runs, names the seeds behind each, and says
-/// in its title and its line which of its arms are missing or short of seeds.
 /// Removes a figure's PNG, SVG and CSV, if there.
 fn remove_figure(stem: &Path) -> Result<()> {
     ["png", "svg", "csv"].iter().try_for_each(|ext| remove_stale(&plots::figure_file(stem, ext)))
@@ -108,6 +105,9 @@ pub(crate) fn draw(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure:
     Ok(lines)
 }
 
+/// [`draw`]'s drawing: a figure draws only arms with evaluated runs, names the
+/// seeds behind each, and says in its title and its line which of its arms are
+/// missing or short of seeds; it returns no line when it drew nothing.
 fn draw_figure(plan: &Plan, arms: &[Evaluated], runs: &[PlannedRun], figure: &Figure, dir: &Path) -> Result<Vec<String>> {
     let index = |name: &String| plan.arm_index(name);
     let mut lines = Vec::new();
