@@ -188,7 +188,7 @@ impl Plan {
             // report pruning one figure would delete the other's.
             for stem in figure.stems() {
                 if stems.contains(&stem) {
-                    return Err(invalid!("figure {}: a second figure writes figures/{stem}.png; name them apart", figure.name()));
+                    return Err(invalid!("figure {}: figures/{stem}.png would be written twice; name the figures apart", figure.name()));
                 }
                 stems.push(stem);
             }
@@ -308,8 +308,10 @@ arms = ["uniform"]
             // The samples figure writes fig5-uniform.png: no other figure may be named so.
             (
                 format!("{PLAN}[[figure]]\nkind = \"training\"\nname = \"fig5-uniform\"\ntitle = \"t\"\narms = [\"uniform\"]\n"),
-                "second figure",
+                "written twice",
             ),
+            // A samples figure naming an arm twice would write its panel twice.
+            (PLAN.replace("arms = [\"uniform\"]", "arms = [\"uniform\", \"uniform\"]"), "written twice"),
             (PLAN.replace("name = \"fig5\"", "name = \"fig/5\""), "letters"),
         ];
         for (text, reason) in cases {
