@@ -96,6 +96,14 @@ fn checkpointed_epochs(out: &Path) -> u64 {
     total
 }
 
+/// A scratch folder holding `plan.toml` with `text`: the folder and the plan's path.
+fn scratch_plan(name: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = scratch(name);
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, text).unwrap();
+    (dir, plan)
+}
+
 fn status(plan: &Path, out: &Path) -> String {
     let output = campaign(plan, out, &["--status"]).output().unwrap();
     assert!(output.status.success());
@@ -104,9 +112,7 @@ fn status(plan: &Path, out: &Path) -> String {
 
 #[test]
 fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_straight() {
-    let dir = scratch("kill");
-    let plan = dir.join("plan.toml");
-    std::fs::write(&plan, PLAN).unwrap();
+    let (dir, plan) = scratch_plan("kill", PLAN);
 
     let straight = dir.join("straight");
     assert!(status(&plan, &straight).contains("32 epochs left: no epoch of this plan is measured yet, so no estimate."));
@@ -171,9 +177,7 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
 
 #[test]
 fn stage_runs_a_later_stage_before_an_earlier_one() {
-    let dir = scratch("stage-first");
-    let plan = dir.join("plan.toml");
-    std::fs::write(&plan, PLAN).unwrap();
+    let (dir, plan) = scratch_plan("stage-first", PLAN);
     let out = dir.join("out");
     let output = campaign(&plan, &out, &["--stage", "1"]).stderr(Stdio::piped()).output().unwrap();
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
@@ -186,9 +190,7 @@ fn stage_runs_a_later_stage_before_an_earlier_one() {
 
 #[test]
 fn status_and_stages_report_and_limit_what_is_done() {
-    let dir = scratch("stages");
-    let plan = dir.join("plan.toml");
-    std::fs::write(&plan, PLAN).unwrap();
+    let (dir, plan) = scratch_plan("stages", PLAN);
     let out = dir.join("out");
     // Stage 0 only: the uniform arm; the report has no pair yet.
     let output = campaign(&plan, &out, &["--last-stage", "0"]).stderr(Stdio::piped()).output().unwrap();
@@ -235,15 +237,13 @@ fn status_and_stages_report_and_limit_what_is_done() {
 #[test]
 fn arms_of_several_n_epoch_give_the_scores_against_n_epoch_figure() {
     // Fig. 9's form on a tiny plan: two strategies at N_epoch 2 and 4, scores at two difficulties.
-    let dir = scratch("epochs");
-    let plan = dir.join("plan.toml");
     let mut text = PLAN.split("[[arm]]").next().unwrap().replace("seeds = [0, 1]", "seeds = [0]").replace("epochs = 8\n", "");
     for (strategy, epochs) in [("uniform", 2), ("uniform", 4), ("rmrl_gts", 2), ("rmrl_gts", 4)] {
         text += &format!("[[arm]]\nname = \"{strategy}-{epochs}\"\nconfig = {{ strategy = \"{strategy}\", epochs = {epochs} }}\n");
     }
     text += "[[figure]]\nkind = \"epochs\"\nname = \"fig9\"\ntitle = \"against N_epoch\"\n";
     text += "arms = [\"uniform-2\", \"uniform-4\", \"rmrl_gts-2\", \"rmrl_gts-4\"]\nat = [0.0, 1.0]\n";
-    std::fs::write(&plan, text).unwrap();
+    let (dir, plan) = scratch_plan("epochs", &text);
     let out = dir.join("out");
     let output = campaign(&plan, &out, &[]).output().unwrap();
     assert!(output.status.success());
@@ -263,9 +263,7 @@ fn arms_of_several_n_epoch_give_the_scores_against_n_epoch_figure() {
 
 #[test]
 fn a_report_keeps_nothing_drawn_from_runs_that_were_removed() {
-    let dir = scratch("removed");
-    let plan = dir.join("plan.toml");
-    std::fs::write(&plan, PLAN).unwrap();
+    let (dir, plan) = scratch_plan("removed", PLAN);
     let out = dir.join("out");
     assert!(campaign(&plan, &out, &[]).output().unwrap().status.success());
     let arm = out.join("arms/rmrl_gts");
