@@ -176,6 +176,34 @@ struct LineChart<'a> {
     x_span: Option<(f64, f64)>,
 }
 
+impl<'a> LineChart<'a> {
+    /// A chart of plain lines: no shaded range, no bands, no markers.
+    fn new(title: &'a str, x_desc: &'a str, y_desc: &'a str, lines: Vec<Line>, legend: SeriesLabelPosition) -> LineChart<'a> {
+        LineChart { title, x_desc, y_desc, lines, shade_x: None, bands: Vec::new(), legend, markers: false, x_span: None }
+    }
+
+    /// The training range `[a, b]` of x, shaded.
+    fn shaded(self, range: (f64, f64)) -> LineChart<'a> {
+        LineChart { shade_x: Some(range), ..self }
+    }
+
+    /// Bands of y around the lines (the seeds' range).
+    fn with_bands(self, bands: Vec<Band>) -> LineChart<'a> {
+        LineChart { bands, ..self }
+    }
+
+    /// A dot at every point and an x axis covering at least `span`: for lines
+    /// of a few points (Fig. 9's N_epoch).
+    fn with_markers_over(self, span: (f64, f64)) -> LineChart<'a> {
+        LineChart { markers: true, x_span: Some(span), ..self }
+    }
+
+    /// Writes the chart as `stem.png` and `stem.svg`, 900 × 520.
+    fn render(&self, stem: &Path) -> PlotResult {
+        render!(stem, (900, 520), |a| draw_lines(a, self))
+    }
+}
+
 const GREY: RGBColor = RGBColor(120, 120, 120);
 const BLUE: RGBColor = RGBColor(31, 119, 180);
 
@@ -250,18 +278,8 @@ pub fn learning_curve(epochs: &[EpochRecord], title: &str, stem: &Path) -> PlotR
     let line = |label: &str, color, f: fn(&EpochRecord) -> f64| {
         Line::solid(label, color, epochs.iter().map(|e| (f64::from(e.epoch), f(e))).collect())
     };
-    let chart = LineChart {
-        title,
-        x_desc: "epoch",
-        y_desc: "mean return",
-        lines: vec![line("before adaptation", GREY, |e| e.mean_pre), line("after adaptation", BLUE, |e| e.mean_post)],
-        shade_x: None,
-        bands: Vec::new(),
-        legend: SeriesLabelPosition::LowerRight,
-        markers: false,
-        x_span: None,
-    };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    let lines = vec![line("before adaptation", GREY, |e| e.mean_pre), line("after adaptation", BLUE, |e| e.mean_post)];
+    LineChart::new(title, "epoch", "mean return", lines, SeriesLabelPosition::LowerRight).render(stem)
 }
 
 /// Several runs' post-adaptation curves on one chart.
@@ -273,55 +291,28 @@ pub fn compare_curves(series: &[(String, Vec<EpochRecord>)], title: &str, stem: 
             Line::solid(label.clone(), series_color(i), epochs.iter().map(|e| (f64::from(e.epoch), e.mean_post)).collect())
         })
         .collect();
-    let chart = LineChart {
-        title,
-        x_desc: "epoch",
-        y_desc: "mean return after adaptation",
-        lines,
-        shade_x: None,
-        bands: Vec::new(),
-        legend: SeriesLabelPosition::LowerRight,
-        markers: false,
-        x_span: None,
-    };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    LineChart::new(title, "epoch", "mean return after adaptation", lines, SeriesLabelPosition::LowerRight).render(stem)
 }
 
 /// Score per target velocity, before and after adaptation, training range shaded.
 pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Path) -> PlotResult {
     let line =
         |label: &str, color, f: fn(&EvalRecord) -> f64| Line::solid(label, color, records.iter().map(|r| (r.task_x, f(r))).collect());
-    let chart = LineChart {
-        title,
-        x_desc: "target velocity",
-        y_desc: "score (mean return)",
-        lines: vec![line("before adaptation", GREY, |r| r.pre), line("after adaptation", BLUE, |r| r.post)],
-        shade_x: Some((0.0, top)),
-        bands: Vec::new(),
-        legend: SeriesLabelPosition::UpperRight,
-        markers: false,
-        x_span: None,
-    };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    let lines = vec![line("before adaptation", GREY, |r| r.pre), line("after adaptation", BLUE, |r| r.post)];
+    LineChart::new(title, "target velocity", "score (mean return)", lines, SeriesLabelPosition::UpperRight).shaded((0.0, top)).render(stem)
 }
 
 /// Mean score per target velocity over seeds, with the seeds' min–max band.
 pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> PlotResult {
-    let chart = LineChart {
-        title,
-        x_desc: "target velocity",
-        y_desc: "score (mean return)",
-        lines: vec![
-            Line::solid("mean before adaptation", GREY, band.iter().map(|b| (b.task_x, b.pre)).collect()),
-            Line::solid("mean after adaptation (band: the seeds' range)", BLUE, band.iter().map(|b| (b.task_x, b.post)).collect()),
-        ],
-        shade_x: Some((0.0, top)),
-        bands: vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }],
-        legend: SeriesLabelPosition::UpperRight,
-        markers: false,
-        x_span: None,
-    };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    let lines = vec![
+        Line::solid("mean before adaptation", GREY, band.iter().map(|b| (b.task_x, b.pre)).collect()),
+        Line::solid("mean after adaptation (band: the seeds' range)", BLUE, band.iter().map(|b| (b.task_x, b.post)).collect()),
+    ];
+    let bands = vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }];
+    LineChart::new(title, "target velocity", "score (mean return)", lines, SeriesLabelPosition::UpperRight)
+        .shaded((0.0, top))
+        .with_bands(bands)
+        .render(stem)
 }
 
 /// Okabe and Ito's colour-blind-safe palette without its yellow, too pale on white:
@@ -354,18 +345,10 @@ pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x:
         lines.push(Line::solid(label.clone(), color, curve.iter().map(|p| (p.difficulty, p.post)).collect()));
         bands.push(Band { color, points: curve.iter().map(|p| (p.difficulty, p.post_min, p.post_max)).collect() });
     }
-    let chart = LineChart {
-        title,
-        x_desc,
-        y_desc: "score after adaptation",
-        lines,
-        shade_x: Some(shade_x),
-        bands,
-        legend: SeriesLabelPosition::UpperRight,
-        markers: false,
-        x_span: None,
-    };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    LineChart::new(title, x_desc, "score after adaptation", lines, SeriesLabelPosition::UpperRight)
+        .shaded(shade_x)
+        .with_bands(bands)
+        .render(stem)
 }
 
 /// One arm's training curve: its label and (epoch, seed mean, seed min, seed max) points.
@@ -390,8 +373,7 @@ fn band_curves(series: &[TrainingCurve], y_desc: &str, legend: SeriesLabelPositi
         lines.push(Line::solid(label.clone(), color, points.iter().map(|p| (p.0, p.1)).collect()));
         bands.push(Band { color, points: points.iter().map(|p| (p.0, p.2, p.3)).collect() });
     }
-    let chart = LineChart { title, x_desc: "epoch", y_desc, lines, shade_x: None, bands, legend, markers: false, x_span: None };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    LineChart::new(title, "epoch", y_desc, lines, legend).with_bands(bands).render(stem)
 }
 
 /// One strategy's seed-mean score at one task against N_epoch: (N_epoch, score) points.
@@ -440,18 +422,9 @@ pub fn scores_against_epochs(series: &[EpochSeries], planned: (f64, f64), title:
             dashed: strategies[0] != s.strategy,
         })
         .collect();
-    let chart = LineChart {
-        title,
-        x_desc: "N_epoch",
-        y_desc: "score after adaptation",
-        lines,
-        shade_x: None,
-        bands: Vec::new(),
-        legend: SeriesLabelPosition::MiddleRight,
-        markers: true,
-        x_span: Some(planned),
-    };
-    render!(stem, (900, 520), |a| draw_lines(a, &chart))
+    LineChart::new(title, "N_epoch", "score after adaptation", lines, SeriesLabelPosition::MiddleRight)
+        .with_markers_over(planned)
+        .render(stem)
 }
 
 /// Every training task of a run: epoch against the task's difficulty in the
