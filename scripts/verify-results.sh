@@ -15,6 +15,7 @@ cargo build --locked --release -p rmrl-gts-trainer --features mujoco --quiet
 bin=$(mktemp -d)/rmrl-gts
 cp target/release/rmrl-gts "$bin"
 rows=$(mktemp)
+trap 'rm -f "$rows"' EXIT
 # The CPU's name is only described here; which numerics path ran is what the
 # binary itself reports on every verdict ("re-trained on PATH"), so this script
 # keeps no second copy of the rule that picks it.
@@ -54,5 +55,4 @@ out=results/verify-$name.md
   echo
   echo "$identical run(s) identical, $differ differ."
 } > "$out"
-rm -f "$rows"
 echo "verify-results: $identical identical, $differ differ; $out"
