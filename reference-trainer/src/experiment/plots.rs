@@ -92,7 +92,16 @@ pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, 
             .y_label_area_size(44)
             .build_cartesian_2d(-3.0 - cell..3.0 + cell, -3.0 - cell..3.0 + cell)
             .map_err(err)?;
-        chart.configure_mesh().disable_mesh().x_desc("goal x").y_desc("goal y").label_style(("sans-serif", 14)).draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("goal x")
+            .y_desc("goal y")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(err)?;
         chart
             .draw_series(records.iter().map(|r| {
                 let color = ViridisRGB::get_color_normalized(r.post, lo, hi);
@@ -127,7 +136,14 @@ where
         .right_y_label_area_size(56)
         .build_cartesian_2d(0.0..1.0, lo..lo + span)
         .map_err(err)?;
-    bar.configure_mesh().disable_mesh().disable_x_axis().y_desc(label).label_style(("sans-serif", 13)).draw().map_err(err)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(label)
+        .y_label_formatter(&tick)
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(err)?;
     bar.draw_series((0..100).map(|k| {
         let (a, b) = (lo + span * k as f64 / 100.0, lo + span * (k + 1) as f64 / 100.0);
         Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB::get_color_normalized(a, lo, hi).filled())
@@ -227,13 +243,21 @@ where
         .y_label_area_size(60)
         .build_cartesian_2d(x_lo..x_hi.max(x_lo + 1.0), y_lo..y_hi)
         .map_err(err)?;
-    chart.configure_mesh().x_desc(c.x_desc).y_desc(c.y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(c.x_desc)
+        .y_desc(c.y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
     if let Some((a, b)) = c.shade_x {
         let shade = RGBColor(0, 200, 0).mix(0.08);
         chart
             .draw_series(std::iter::once(Rectangle::new([(a, y_lo), (b, y_hi)], shade.filled())))
             .map_err(err)?
-            .label("training range")
+            .label(TRAINING_RANGE)
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], RGBColor(0, 200, 0).mix(0.25).filled()));
     }
     for band in &c.bands {
@@ -262,15 +286,184 @@ where
                 + PathElement::new(vec![(second_start, 0), (20, 0)], color.stroke_width(2))
         });
     }
+    // The legend goes where it hides the least of the data, in the chart's
+    // own corner where that hides none.
+    let legend = legend_size(c)?;
+    let (area_w, area_h) = chart.plotting_area().dim_in_pixel();
+    let (area_w, area_h) = (area_w as i32, area_h as i32);
+    let base = chart.plotting_area().get_base_pixel();
+    let pixel = |p: (f64, f64)| {
+        let (x, y) = chart.backend_coord(&p);
+        (x - base.0, y - base.1)
+    };
+    let ink = Ink::of_chart(c, (area_w, area_h), pixel);
+    let (x, y) = ink.least_covered(legend, corner(&c.legend, legend, (area_w, area_h)));
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
-        .position(c.legend.clone())
-        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::Coordinate(x, y))
+        .margin(LEGEND_MARGIN)
+        .legend_area_size(LEGEND_SAMPLE)
+        .label_font(("sans-serif", LEGEND_FONT))
         .draw()
         .map_err(err)?;
     area.present().map_err(err)
+}
+
+/// The legend box of a chart in pixels, as plotters lays it out: the labels'
+/// text, a margin around it and a sample before each label.
+fn legend_size(c: &LineChart<'_>) -> Result<(i32, i32)> {
+    let font: TextStyle = ("sans-serif", LEGEND_FONT).into_font().into();
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &font);
+    if c.shade_x.is_some() {
+        text.push_line(TRAINING_RANGE);
+    }
+    c.lines.iter().for_each(|l| text.push_line(l.label.as_str()));
+    let (w, h) = text.estimate_dimension().map_err(err)?;
+    Ok((w + LEGEND_SAMPLE + 2 * LEGEND_MARGIN, h + 2 * LEGEND_MARGIN))
+}
+
+/// A tick label in its shortest form to four decimals: "200", "0.5", "-50",
+/// where plotters writes "200.0".
+fn tick(v: &f64) -> String {
+    let s = format!("{v:.4}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
+/// The legend's label of the shaded training range.
+const TRAINING_RANGE: &str = "training range";
+/// The legend's text size, margin and sample width (plotters' layout).
+const LEGEND_FONT: u32 = 14;
+const LEGEND_MARGIN: i32 = 10;
+const LEGEND_SAMPLE: i32 = 30;
+/// How much a pixel of line, and of seed band, weighs against the legend
+/// covering it: a line hidden matters more than a shaded range.
+const LINE_INK: u32 = 8;
+const BAND_INK: u32 = 1;
+
+/// The top-left pixel where plotters would lay out a legend box of `dim` at
+/// `position` in a plotting area of `area` pixels.
+fn corner(position: &SeriesLabelPosition, dim: (i32, i32), area: (i32, i32)) -> (i32, i32) {
+    use SeriesLabelPosition::*;
+    let x = match position {
+        UpperLeft | MiddleLeft | LowerLeft => 5,
+        UpperMiddle | MiddleMiddle | LowerMiddle => (area.0 - dim.0) / 2,
+        UpperRight | MiddleRight | LowerRight => area.0 - dim.0 - 5,
+        Coordinate(x, _) => *x,
+    };
+    let y = match position {
+        UpperLeft | UpperMiddle | UpperRight => 5,
+        MiddleLeft | MiddleMiddle | MiddleRight => (area.1 - dim.1) / 2,
+        LowerLeft | LowerMiddle | LowerRight => area.1 - dim.1 - 5,
+        Coordinate(_, y) => *y,
+    };
+    (x, y)
+}
+
+/// Where a chart's data lies, pixel by pixel of its plotting area, weighted,
+/// to place the legend where it covers the least of it.
+struct Ink {
+    width: i32,
+    height: i32,
+    weight: Vec<u32>,
+}
+
+impl Ink {
+    fn new(width: i32, height: i32) -> Ink {
+        let (w, h) = (width.max(0), height.max(0));
+        Ink { width: w, height: h, weight: vec![0; (w * h) as usize] }
+    }
+
+    /// The data of a chart, pixel by pixel: its seed bands filled, its lines
+    /// (and markers) drawn; `pixel` maps a value to the plotting area's pixels.
+    fn of_chart(c: &LineChart<'_>, area: (i32, i32), pixel: impl Fn((f64, f64)) -> (i32, i32)) -> Ink {
+        let mut ink = Ink::new(area.0, area.1);
+        for band in &c.bands {
+            for pair in band.points.windows(2) {
+                let ((x0, lo0, hi0), (x1, lo1, hi1)) = (pair[0], pair[1]);
+                let columns = (pixel((x1, lo1)).0 - pixel((x0, lo0)).0).abs().max(1);
+                for k in 0..=columns {
+                    let t = f64::from(k) / f64::from(columns);
+                    let x = x0 + t * (x1 - x0);
+                    ink.segment(pixel((x, lo0 + t * (lo1 - lo0))), pixel((x, hi0 + t * (hi1 - hi0))), BAND_INK);
+                }
+            }
+        }
+        for line in &c.lines {
+            for pair in line.points.windows(2) {
+                ink.segment(pixel(pair[0]), pixel(pair[1]), LINE_INK);
+            }
+            if c.markers {
+                line.points.iter().for_each(|&p| ink.dot(pixel(p), 4, LINE_INK));
+            }
+        }
+        ink
+    }
+
+    /// Adds `weight` at a pixel; pixels outside the area are dropped.
+    fn add(&mut self, (x, y): (i32, i32), weight: u32) {
+        if (0..self.width).contains(&x) && (0..self.height).contains(&y) {
+            self.weight[(y * self.width + x) as usize] += weight;
+        }
+    }
+
+    /// The pixels of the segment from `a` to `b`, a pixel apart.
+    fn segment(&mut self, a: (i32, i32), b: (i32, i32), weight: u32) {
+        let steps = (b.0 - a.0).abs().max((b.1 - a.1).abs()).max(1);
+        for k in 0..=steps {
+            let t = f64::from(k) / f64::from(steps);
+            let p = (f64::from(a.0) + t * f64::from(b.0 - a.0), f64::from(a.1) + t * f64::from(b.1 - a.1));
+            self.add((p.0.round() as i32, p.1.round() as i32), weight);
+        }
+    }
+
+    /// The pixels of a filled square of half-side `r` around `c`.
+    fn dot(&mut self, c: (i32, i32), r: i32, weight: u32) {
+        for dy in -r..=r {
+            for dx in -r..=r {
+                self.add((c.0 + dx, c.1 + dy), weight);
+            }
+        }
+    }
+
+    /// The top-left corner of a `dim` box inside the area, 5 pixels from its
+    /// edges, that covers the least weight: `preferred` if nothing is lighter,
+    /// else the lightest place on a 5-pixel grid (the nearest to `preferred`
+    /// among equals). `preferred` itself where the box does not fit.
+    fn least_covered(&self, dim: (i32, i32), preferred: (i32, i32)) -> (i32, i32) {
+        let (max_x, max_y) = (self.width - dim.0 - 5, self.height - dim.1 - 5);
+        if max_x < 5 || max_y < 5 {
+            return preferred;
+        }
+        // Summed-area table: sum[(y, x)] is the weight above and left of (x, y).
+        let stride = (self.width + 1) as usize;
+        let mut sum = vec![0u64; stride * (self.height + 1) as usize];
+        for y in 0..self.height as usize {
+            for x in 0..self.width as usize {
+                let w = u64::from(self.weight[y * self.width as usize + x]);
+                sum[(y + 1) * stride + x + 1] = w + sum[y * stride + x + 1] + sum[(y + 1) * stride + x] - sum[y * stride + x];
+            }
+        }
+        let covered = |(x, y): (i32, i32)| {
+            let (x0, y0, x1, y1) = (x as usize, y as usize, (x + dim.0) as usize, (y + dim.1) as usize);
+            sum[y1 * stride + x1] + sum[y0 * stride + x0] - sum[y0 * stride + x1] - sum[y1 * stride + x0]
+        };
+        let distance = |(x, y): (i32, i32)| (i64::from(x - preferred.0).pow(2) + i64::from(y - preferred.1).pow(2), y, x);
+        let grid = |max: i32| (5..max).step_by(5).chain(std::iter::once(max));
+        let mut best = (preferred.0.clamp(5, max_x), preferred.1.clamp(5, max_y));
+        let mut best_key = (covered(best), distance(best));
+        for y in grid(max_y) {
+            for x in grid(max_x) {
+                let key = (covered((x, y)), distance((x, y)));
+                if key < best_key {
+                    (best, best_key) = ((x, y), key);
+                }
+            }
+        }
+        best
+    }
 }
 
 /// Mean pre- and post-adaptation return per epoch.
@@ -454,7 +647,15 @@ pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem
             .build_cartesian_2d(0.0..f64::from(last), 0.0..y_max * 1.02)
             .map_err(err)?;
         let y_desc = if space.dim() == 2 { "task difficulty max(|x|, |y|)" } else { "target velocity" };
-        chart.configure_mesh().x_desc("epoch").y_desc(y_desc).label_style(("sans-serif", 14)).draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("epoch")
+            .y_desc(y_desc)
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(err)?;
         chart
             .draw_series(
                 records
@@ -466,4 +667,67 @@ pub fn training_samples(records: &[TaskRecord], space: &Space, title: &str, stem
         area.present().map_err(err)
     }
     render!(stem, (940, 520), |a| draw(a, records, space, title))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_are_the_shortest_exact_form() {
+        let cases = [(200.0, "200"), (0.5, "0.5"), (-50.0, "-50"), (12.25, "12.25"), (0.1 + 0.2, "0.3"), (-1e-5, "0"), (0.0, "0")];
+        for (v, want) in cases {
+            assert_eq!(tick(&v), want, "{v}");
+        }
+    }
+
+    #[test]
+    fn corners_are_plotters_layout() {
+        let (dim, area) = ((100, 40), (800, 400));
+        assert_eq!(corner(&SeriesLabelPosition::UpperRight, dim, area), (695, 5));
+        assert_eq!(corner(&SeriesLabelPosition::LowerLeft, dim, area), (5, 355));
+        assert_eq!(corner(&SeriesLabelPosition::MiddleRight, dim, area), (695, 180));
+        assert_eq!(corner(&SeriesLabelPosition::Coordinate(7, 9), dim, area), (7, 9));
+    }
+
+    #[test]
+    fn the_legend_keeps_its_corner_where_it_hides_nothing_or_everything() {
+        let (dim, preferred) = ((100, 40), (695, 5));
+        assert_eq!(Ink::new(800, 400).least_covered(dim, preferred), preferred);
+        // Ink everywhere: no place is better, so the corner stays.
+        let mut ink = Ink::new(800, 400);
+        (0..400).for_each(|y| ink.segment((0, y), (799, y), 1));
+        assert_eq!(ink.least_covered(dim, preferred), preferred);
+    }
+
+    #[test]
+    fn the_legend_moves_to_the_nearest_place_that_hides_no_data() {
+        // One inked pixel at (50, 50) under a 20 × 20 box preferred at (40, 40).
+        // A box at (x, y) covers x..x+20, so it misses the pixel from x = 30 or
+        // 55 (or the same in y); (40, 30) and (30, 40) are both 10 away, and
+        // among equals the higher place wins.
+        let mut ink = Ink::new(200, 200);
+        ink.add((50, 50), 1);
+        assert_eq!(ink.least_covered((20, 20), (40, 40)), (40, 30));
+    }
+
+    #[test]
+    fn the_legend_leaves_a_line_it_would_cover() {
+        // A line near the top of the area: an upper-right legend moves
+        // below it and stays at the right edge.
+        let mut ink = Ink::new(800, 400);
+        ink.segment((0, 30), (799, 30), LINE_INK);
+        let (x, y) = ink.least_covered((100, 40), (695, 5));
+        assert_eq!(x, 695);
+        assert!(y > 30, "the box at y = {y} covers the line at y = 30");
+        assert_eq!(y, 35, "the nearest place below the line");
+        // A band of seeds weighs less than a line. A 100 × 60 box in an area
+        // 100 high (y from 5 to 35) must cover the line at y = 20 (100 pixels,
+        // 800 weighed) or part of the band at rows 75..80 (500 pixels, 500
+        // weighed): from y = 25 on it covers the whole band and no line.
+        let mut ink = Ink::new(800, 100);
+        ink.segment((0, 20), (799, 20), LINE_INK);
+        (75..80).for_each(|y| ink.segment((0, y), (799, y), BAND_INK));
+        assert_eq!(ink.least_covered((100, 60), (695, 5)), (695, 25));
+    }
 }
