@@ -260,10 +260,15 @@ where
             .label(TRAINING_RANGE)
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], RGBColor(0, 200, 0).mix(0.25).filled()));
     }
-    for band in &c.bands {
+    for (i, band) in c.bands.iter().enumerate() {
         let outline: Vec<(f64, f64)> =
             band.points.iter().map(|&(x, lo, _)| (x, lo)).chain(band.points.iter().rev().map(|&(x, _, hi)| (x, hi))).collect();
-        chart.draw_series(std::iter::once(Polygon::new(outline, band.color.mix(0.2).filled()))).map_err(err)?;
+        let drawn = chart.draw_series(std::iter::once(Polygon::new(outline, band.color.mix(0.2).filled()))).map_err(err)?;
+        // One legend entry says what every band is; its sample is grey, as
+        // each band takes its line's colour.
+        if i == 0 {
+            drawn.label(SEED_BAND).legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], GREY.mix(0.3).filled()));
+        }
     }
     for line in &c.lines {
         let color = line.color;
@@ -319,6 +324,9 @@ fn legend_size(c: &LineChart<'_>) -> Result<(i32, i32)> {
     if c.shade_x.is_some() {
         text.push_line(TRAINING_RANGE);
     }
+    if !c.bands.is_empty() {
+        text.push_line(SEED_BAND);
+    }
     c.lines.iter().for_each(|l| text.push_line(l.label.as_str()));
     let (w, h) = text.estimate_dimension().map_err(err)?;
     Ok((w + LEGEND_SAMPLE + 2 * LEGEND_MARGIN, h + 2 * LEGEND_MARGIN))
@@ -334,6 +342,8 @@ fn tick(v: &f64) -> String {
 
 /// The legend's label of the shaded training range.
 const TRAINING_RANGE: &str = "training range";
+/// The legend's label of the bands around the lines: each line's seeds, lowest to highest.
+const SEED_BAND: &str = "band: the seeds' range (min to max)";
 /// The legend's text size, margin and sample width (plotters' layout).
 const LEGEND_FONT: u32 = 14;
 const LEGEND_MARGIN: i32 = 10;
@@ -499,7 +509,7 @@ pub fn velocity_scores(records: &[EvalRecord], top: f64, title: &str, stem: &Pat
 pub fn velocity_band(band: &[SeedBand], top: f64, title: &str, stem: &Path) -> PlotResult {
     let lines = vec![
         Line::solid("mean before adaptation", GREY, band.iter().map(|b| (b.task_x, b.pre)).collect()),
-        Line::solid("mean after adaptation (band: the seeds' range)", BLUE, band.iter().map(|b| (b.task_x, b.post)).collect()),
+        Line::solid("mean after adaptation", BLUE, band.iter().map(|b| (b.task_x, b.post)).collect()),
     ];
     let bands = vec![Band { color: BLUE, points: band.iter().map(|b| (b.task_x, b.post_min, b.post_max)).collect() }];
     LineChart::new(title, "target velocity", "score (mean return)", lines, SeriesLabelPosition::UpperRight)
@@ -679,6 +689,20 @@ mod tests {
         for (v, want) in cases {
             assert_eq!(tick(&v), want, "{v}");
         }
+    }
+
+    #[test]
+    fn a_chart_with_bands_says_in_its_legend_what_they_are() {
+        fonts();
+        let line = || vec![Line::solid("RMRL-GTS (5 seeds)", BLUE, vec![(0.0, 1.0), (1.0, 2.0)])];
+        let plain = LineChart::new("t", "x", "y", line(), SeriesLabelPosition::UpperRight);
+        let band = Band { color: BLUE, points: vec![(0.0, 0.5, 1.5), (1.0, 1.5, 2.5)] };
+        let banded = LineChart::new("t", "x", "y", line(), SeriesLabelPosition::UpperRight).with_bands(vec![band]);
+        let ((w0, h0), (w1, h1)) = (legend_size(&plain).unwrap(), legend_size(&banded).unwrap());
+        // The box the legend is placed by holds one line more, and the band's
+        // label, longer than the line's, sets its width.
+        assert!(h1 > h0, "{h1} ≤ {h0}: no room for the band's entry");
+        assert!(w1 > w0, "{w1} ≤ {w0}: the band's label is wider than the line's");
     }
 
     #[test]
