@@ -1,5 +1,6 @@
 //! `rmrl-gts campaign` end to end on a tiny plan: a campaign killed again and
-//! again (SIGKILL and SIGINT, mid-run, between runs, while evaluating) and
+//! again (SIGKILL and SIGINT, or SIGTERM where SIGINT is ignored; mid-run,
+//! between runs, while evaluating) and
 //! started again each time ends with the same files, bit for bit, as one run
 //! straight through; `--status` counts what is done.
 
@@ -81,6 +82,16 @@ fn contents(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     files
 }
 
+/// Whether this process ignores SIGINT, and so every child it starts does
+/// too (ignored signals survive exec): a shell without job control starts
+/// its `cmd &` jobs that way, `setsid nohup sh -c '… &'` included. Linux's
+/// `/proc/self/status` says so in SigIgn (bit 1 is SIGINT); elsewhere no.
+fn sigint_ignored() -> bool {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let mask = status.lines().find_map(|l| l.strip_prefix("SigIgn:")).and_then(|m| u64::from_str_radix(m.trim(), 16).ok());
+    mask.is_some_and(|m| m & (1 << 1) != 0)
+}
+
 /// Epochs checkpointed so far over every run of the campaign in `out`.
 fn checkpointed_epochs(out: &Path) -> u64 {
     let mut total = 0;
@@ -134,6 +145,11 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
 
     // Kill the campaign as soon as each new checkpoint lands (or at once when
     // none does), alternating SIGKILL and SIGINT, until it finishes by itself.
+    // Where SIGINT reaches the campaign ignored (the test started from a
+    // background job), SIGTERM stands in for it: the trainer handles neither,
+    // so each ends it as Ctrl-C would. An ignored SIGINT once let a killed
+    // campaign run to its end and failed the count below (6 kills, 2 mid-run).
+    let gentle = if sigint_ignored() { "-TERM" } else { "-INT" };
     let killed = dir.join("killed");
     let (mut kills, mut mid_run_kills, mut end_kills) = (0, 0, 0u64);
     for attempt in 0.. {
@@ -151,7 +167,7 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
             // reports: kill it there too, a little later each time.
             let at_end = now == 32 && end_kills < 4 && clock.elapsed() > Duration::from_millis(5 + 25 * end_kills);
             if now > before || at_end {
-                let signal = if kills % 2 == 0 { "-KILL" } else { "-INT" };
+                let signal = if kills % 2 == 0 { "-KILL" } else { gentle };
                 Command::new("kill").arg(signal).arg(child.id().to_string()).status().unwrap();
                 child.wait().unwrap();
                 kills += 1;
@@ -165,7 +181,10 @@ fn a_campaign_killed_and_resumed_again_and_again_ends_bit_identical_to_one_run_s
             break;
         }
     }
-    eprintln!("{kills} kills, {mid_run_kills} in the middle of a run, {end_kills} after the last checkpoint");
+    eprintln!(
+        "{kills} kills (SIGKILL and SIG{}), {mid_run_kills} in the middle of a run, {end_kills} after the last checkpoint",
+        &gentle[1..]
+    );
     assert!(kills >= 8 && mid_run_kills >= 2, "{kills} kills, {mid_run_kills} in the middle of a run");
     let got = contents(&killed);
     assert_eq!(got.keys().collect::<Vec<_>>(), expected.keys().collect::<Vec<_>>());
