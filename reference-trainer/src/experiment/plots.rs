@@ -258,7 +258,7 @@ where
             .draw_series(std::iter::once(Rectangle::new([(a, y_lo), (b, y_hi)], shade.filled())))
             .map_err(err)?
             .label(TRAINING_RANGE)
-            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], RGBColor(0, 200, 0).mix(0.25).filled()));
+            .legend(swatch(RGBColor(0, 200, 0).mix(0.25).filled()));
     }
     for (i, band) in c.bands.iter().enumerate() {
         let outline: Vec<(f64, f64)> =
@@ -267,7 +267,7 @@ where
         // One legend entry says what every band is; its sample is grey, as
         // each band takes its line's colour.
         if i == 0 {
-            drawn.label(SEED_BAND).legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], GREY.mix(0.3).filled()));
+            drawn.label(SEED_BAND).legend(swatch(GREY.mix(0.3).filled()));
         }
     }
     for line in &c.lines {
@@ -314,6 +314,12 @@ where
         .draw()
         .map_err(err)?;
     area.present().map_err(err)
+}
+
+/// The legend's sample of a shaded area (the training range, a seed band): a
+/// filled swatch as wide as a line's sample.
+fn swatch(style: ShapeStyle) -> impl Fn((i32, i32)) -> Rectangle<(i32, i32)> {
+    move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], style)
 }
 
 /// The legend box of a chart in pixels, as plotters lays it out: the labels'
