@@ -255,28 +255,28 @@ fn status_and_stages_report_and_limit_what_is_done() {
 
 #[test]
 fn arms_of_several_n_epoch_give_the_scores_against_n_epoch_figure() {
-    // Fig. 9's form on a tiny plan: two strategies at N_epoch 2 and 4, scores at two difficulties.
+    // Fig. 8's form on a tiny plan: two strategies at N_epoch 2 and 4, scores at two difficulties.
     let mut text = PLAN.split("[[arm]]").next().unwrap().replace("seeds = [0, 1]", "seeds = [0]").replace("epochs = 8\n", "");
     for (strategy, epochs) in [("uniform", 2), ("uniform", 4), ("rmrl_gts", 2), ("rmrl_gts", 4)] {
         text += &format!("[[arm]]\nname = \"{strategy}-{epochs}\"\nconfig = {{ strategy = \"{strategy}\", epochs = {epochs} }}\n");
     }
-    text += "[[figure]]\nkind = \"epochs\"\nname = \"fig9\"\ntitle = \"against N_epoch\"\n";
+    text += "[[figure]]\nkind = \"epochs\"\nname = \"fig8\"\ntitle = \"against N_epoch\"\n";
     text += "arms = [\"uniform-2\", \"uniform-4\", \"rmrl_gts-2\", \"rmrl_gts-4\"]\nat = [0.0, 1.0]\n";
     let (dir, plan) = scratch_plan("epochs", &text);
     let out = dir.join("out");
     let output = campaign(&plan, &out, &[]).output().unwrap();
     assert!(output.status.success());
     let table = std::fs::read_to_string(out.join("table.md")).unwrap();
-    assert!(table.contains("against N_epoch: ![fig9](figures/fig9.png)"), "{table}");
+    assert!(table.contains("against N_epoch: ![fig8](figures/fig8.png)"), "{table}");
     for ext in ["png", "svg"] {
-        assert!(out.join("figures").join("fig9").with_extension(ext).metadata().unwrap().len() > 1000);
+        assert!(out.join("figures").join("fig8").with_extension(ext).metadata().unwrap().len() > 1000);
     }
     // A difficulty no test task has is refused with its name.
     let bad = std::fs::read_to_string(&plan).unwrap().replace("at = [0.0, 1.0]", "at = [0.3]");
     std::fs::write(&plan, bad).unwrap();
     let output = campaign(&plan, &out, &["--report-only"]).stderr(Stdio::piped()).output().unwrap();
     assert!(!output.status.success());
-    assert!(String::from_utf8(output.stderr).unwrap().contains("figure fig9: no test task has difficulty 0.3"));
+    assert!(String::from_utf8(output.stderr).unwrap().contains("figure fig8: no test task has difficulty 0.3"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -1,4 +1,4 @@
-//! The figures: learning curves and the 2D heat map of the test grid (paper Fig. 9),
+//! The figures: learning curves and the 2D heat map of the test grid (paper Fig. 10),
 //! each as PNG and SVG.
 
 use crate::error::{Error, Result};
@@ -70,7 +70,7 @@ fn range(values: impl Iterator<Item = f64>) -> Result<(f64, f64)> {
     span.ok_or_else(|| Error::Plot("no rows to plot".into()))
 }
 
-/// Post-adaptation score over the 2D test grid, training box outlined (Fig. 9).
+/// Post-adaptation score over the 2D test grid, training box outlined (Fig. 10).
 pub fn navigation_heatmap(records: &[EvalRecord], half_width: f64, title: &str, stem: &Path) -> PlotResult {
     fn draw<DB: DrawingBackend>(
         area: DrawingArea<DB, plotters::coord::Shift>,
@@ -162,7 +162,7 @@ struct Line {
 }
 
 impl Line {
-    /// A solid line: every chart's but Fig. 9's.
+    /// A solid line: every chart's but Fig. 8's.
     fn solid(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Line {
         Line { label: label.into(), color, points, dashed: false }
     }
@@ -185,9 +185,9 @@ struct LineChart<'a> {
     bands: Vec<Band>,
     legend: SeriesLabelPosition,
     /// A dot at every point, and room around the x range: for lines of a few
-    /// points (Fig. 9's N_epoch), of which one alone would not show.
+    /// points (Fig. 8's N_epoch), of which one alone would not show.
     markers: bool,
-    /// An x range the axis covers even where no point is yet (Fig. 9's planned
+    /// An x range the axis covers even where no point is yet (Fig. 8's planned
     /// N_epoch, while a campaign is partial).
     x_span: Option<(f64, f64)>,
 }
@@ -209,7 +209,7 @@ impl<'a> LineChart<'a> {
     }
 
     /// A dot at every point and an x axis covering at least `span`: for lines
-    /// of a few points (Fig. 9's N_epoch).
+    /// of a few points (Fig. 8's N_epoch).
     fn with_markers_over(self, span: (f64, f64)) -> LineChart<'a> {
         LineChart { markers: true, x_span: Some(span), ..self }
     }
@@ -545,7 +545,7 @@ fn series_color(i: usize) -> RGBColor {
 }
 
 /// Several arms' seed-mean post-adaptation score against task difficulty, each
-/// with its seeds' min–max band, training range shaded (the paper's Figs. 6–8).
+/// with its seeds' min–max band, training range shaded (the paper's Figs. 4, 6, 7 and 9).
 pub fn score_curves(series: &[(String, Vec<CurvePoint>)], x_desc: &str, shade_x: (f64, f64), title: &str, stem: &Path) -> PlotResult {
     let mut lines = Vec::new();
     let mut bands = Vec::new();
@@ -608,7 +608,7 @@ fn seeds_at(s: &EpochSeries) -> String {
 }
 
 /// Seed-mean scores at fixed tasks against N_epoch, one line per strategy and
-/// task (the paper's Fig. 9): a colour per task, solid for the first strategy
+/// task (the paper's Fig. 8): a colour per task, solid for the first strategy
 /// and dashed for the others, so a task's strategies sit side by side. The x
 /// axis spans `planned`, the N_epoch range of the plan's arms, also while some
 /// are not run yet.

@@ -64,9 +64,9 @@ pub struct Comparison {
 pub enum Figure {
     /// The training samples of one seed's run of each arm (Fig. 5).
     Samples { name: String, seed: u64, arms: Vec<String> },
-    /// The arms' seed-mean scores after adaptation against task difficulty, with seed bands (Figs. 6–8).
+    /// The arms' seed-mean scores after adaptation against task difficulty, with seed bands (Figs. 6, 7 and 9).
     Overlay { name: String, title: String, arms: Vec<String> },
-    /// Seed-mean scores at the tasks of difficulty `at` against the arms' N_epoch, per strategy (Fig. 9).
+    /// Seed-mean scores at the tasks of difficulty `at` against the arms' N_epoch, per strategy (Fig. 8).
     Epochs { name: String, title: String, arms: Vec<String>, at: Vec<f64> },
     /// The arms' training return after adaptation (epochs.csv) against the epoch,
     /// seed mean and range, with where its running mean peaks and how far it falls after.
